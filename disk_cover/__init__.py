@@ -1,0 +1,24 @@
+"""uav-disk-cover: UAV stop points and trajectories over ground D2D users.
+
+The instance format, the channel model of eq. (4), generators, the independent coverage
+check ``verify``, the exact MILP ``solve_milp``, lower bounds and trajectories.
+"""
+
+from disk_cover.channel import coverage_radius
+from disk_cover.errors import DiskCoverError, InstanceError, ParameterError
+from disk_cover.instance import Instance, load_instance, save_instance
+from disk_cover.status import Status
+from disk_cover.verify import Coverage, verify
+
+__all__ = [
+    "Coverage",
+    "DiskCoverError",
+    "Instance",
+    "InstanceError",
+    "ParameterError",
+    "Status",
+    "coverage_radius",
+    "load_instance",
+    "save_instance",
+    "verify",
+]
