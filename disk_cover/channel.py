@@ -81,7 +81,9 @@ def coverage_radius(
     return math.sqrt(reach_sq - h * h)
 
 
-def snr_db(*, snr_ref_db: float, altitude: float, distance: float, path_loss_exponent: float = 2.0) -> float:
+def snr_db(
+    *, snr_ref_db: float, altitude: float, distance: float, path_loss_exponent: float = 2.0
+) -> float:
     """Received SNR of eq. (3) in dB at horizontal ``distance`` from the stop point."""
     d2 = altitude * altitude + distance * distance
     return snr_ref_db - 10.0 * path_loss_exponent / 2.0 * math.log10(d2)
@@ -111,7 +113,11 @@ def channel_radius(channel: Any, altitude: float, source: str = "<dict>") -> flo
         if key not in _CHANNEL_KEYS:
             raise InstanceError(source, f"channel.{key}", channel[key], "unknown channel field")
     for key, value in channel.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+        ):
             raise InstanceError(source, f"channel.{key}", value, "must be a finite number")
     if "snr_threshold_db" not in channel:
         raise InstanceError(source, "channel.snr_threshold_db", None, "missing required field")
@@ -127,7 +133,11 @@ def channel_radius(channel: Any, altitude: float, source: str = "<dict>") -> flo
                 None,
                 "missing: give snr_ref_db, or all of tx_power_dbm, gain_ref_db, noise_dbm",
             )
-        g0 = float(channel["tx_power_dbm"]) + float(channel["gain_ref_db"]) - float(channel["noise_dbm"])
+        g0 = (
+            float(channel["tx_power_dbm"])
+            + float(channel["gain_ref_db"])
+            - float(channel["noise_dbm"])
+        )
     try:
         return coverage_radius(
             snr_ref_db=g0,

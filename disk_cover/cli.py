@@ -32,7 +32,9 @@ class ArgumentParser(argparse.ArgumentParser):
         fail(self.prog, f"{message} (see --help)")
 
 
-def run(main: Callable[[Sequence[str] | None], int | None], prog: str, argv: Sequence[str] | None = None) -> int:
+def run(
+    main: Callable[[Sequence[str] | None], int | None], prog: str, argv: Sequence[str] | None = None
+) -> int:
     """Run ``main(argv)``; a DiskCoverError becomes the one-line message and status 2."""
     try:
         code = main(argv)

@@ -40,7 +40,18 @@ __all__ = ["Instance", "load_instance", "save_instance", "SCHEMA_VERSION", "DEFA
 
 SCHEMA_VERSION = 1
 DEFAULT_ALTITUDE = 100.0
-_KEYS = ("schema", "name", "users", "radius", "altitude", "origin", "region", "pairs", "radii", "channel")
+_KEYS = (
+    "schema",
+    "name",
+    "users",
+    "radius",
+    "altitude",
+    "origin",
+    "region",
+    "pairs",
+    "radii",
+    "channel",
+)
 
 
 def _is_number(value: Any) -> bool:
@@ -65,7 +76,14 @@ def _number(source: str, name: str, value: Any, *, positive: bool = False) -> fl
 def _point_list(source: str, name: str, value: Any, width: int) -> NDArray[np.float64]:
     """A list of `width`-number lists as a float array, naming the first bad entry."""
     if not isinstance(value, list):
-        raise InstanceError(source, name, value, f"must be a list of [{', '.join('xy'[:width])}] lists" if width == 2 else "must be a list")
+        raise InstanceError(
+            source,
+            name,
+            value,
+            f"must be a list of [{', '.join('xy'[:width])}] lists"
+            if width == 2
+            else "must be a list",
+        )
     for i, row in enumerate(value):
         if not isinstance(row, list) or len(row) != width:
             raise InstanceError(source, f"{name}[{i}]", row, f"must be a list of {width} numbers")
@@ -83,7 +101,9 @@ def _point_list(source: str, name: str, value: Any, width: int) -> NDArray[np.fl
 def _vector(source: str, name: str, value: Any, length: int) -> NDArray[np.float64]:
     if not isinstance(value, list) or len(value) != length:
         raise InstanceError(source, name, value, f"must be a list of {length} numbers")
-    return np.array([_number(source, f"{name}[{i}]", v) for i, v in enumerate(value)], dtype=np.float64)
+    return np.array(
+        [_number(source, f"{name}[{i}]", v) for i, v in enumerate(value)], dtype=np.float64
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,11 +166,15 @@ class Instance:
         if user_radii is not None:
             user_radii = np.asarray(user_radii, dtype=np.float64).reshape(-1)
             if user_radii.shape != (n,):
-                raise InstanceError(src, "radii", self.user_radii, f"must hold one radius per user ({n})")
+                raise InstanceError(
+                    src, "radii", self.user_radii, f"must hold one radius per user ({n})"
+                )
             bad = ~(np.isfinite(user_radii) & (user_radii > 0))
             if bad.any():
                 i = int(np.argmax(bad))
-                raise InstanceError(src, f"radii[{i}]", float(user_radii[i]), "must be finite and > 0")
+                raise InstanceError(
+                    src, f"radii[{i}]", float(user_radii[i]), "must be finite and > 0"
+                )
         elif radius is None:
             raise InstanceError(src, "radius", None, "missing: give radius, channel or radii")
         pairs = np.asarray(self.pairs, dtype=np.int64)
@@ -161,32 +185,63 @@ class Instance:
         out = (pairs < 0) | (pairs >= n)
         if out.any():
             k, j = (int(v) for v in np.argwhere(out)[0])
-            raise InstanceError(src, f"pairs[{k}][{j}]", int(pairs[k, j]), f"user index out of range 0..{n - 1}")
+            raise InstanceError(
+                src, f"pairs[{k}][{j}]", int(pairs[k, j]), f"user index out of range 0..{n - 1}"
+            )
         same = pairs[:, 0] == pairs[:, 1]
         if same.any():
             k = int(np.argmax(same))
-            raise InstanceError(src, f"pairs[{k}]", pairs[k].tolist(), "a user cannot pair with itself")
+            raise InstanceError(
+                src, f"pairs[{k}]", pairs[k].tolist(), "a user cannot pair with itself"
+            )
         counts = np.bincount(pairs.reshape(-1), minlength=n)
         if (counts > 1).any():
             u = int(np.argmax(counts > 1))
             ks = np.nonzero((pairs == u).any(axis=1))[0][:2].tolist()
-            raise InstanceError(src, f"pairs[{ks[1]}]", pairs[ks[1]].tolist(), f"user {u} is already in pairs[{ks[0]}]; each user is in at most one pair")
+            raise InstanceError(
+                src,
+                f"pairs[{ks[1]}]",
+                pairs[ks[1]].tolist(),
+                f"user {u} is already in pairs[{ks[0]}]; each user is in at most one pair",
+            )
         if self.region is None:
             pts = np.vstack([users, origin])
             region = np.concatenate([pts.min(axis=0), pts.max(axis=0)])
         else:
             region = np.asarray(self.region, dtype=np.float64).reshape(-1)
             if region.shape != (4,) or not np.isfinite(region).all():
-                raise InstanceError(src, "region", self.region, "must be four finite numbers [xmin, ymin, xmax, ymax]")
+                raise InstanceError(
+                    src,
+                    "region",
+                    self.region,
+                    "must be four finite numbers [xmin, ymin, xmax, ymax]",
+                )
             if region[0] > region[2] or region[1] > region[3]:
-                raise InstanceError(src, "region", region.tolist(), "needs xmin <= xmax and ymin <= ymax")
+                raise InstanceError(
+                    src, "region", region.tolist(), "needs xmin <= xmax and ymin <= ymax"
+                )
             if not (region[0] <= origin[0] <= region[2] and region[1] <= origin[1] <= region[3]):
-                raise InstanceError(src, "origin", origin.tolist(), f"outside the region {region.tolist()}")
-            outside = (users[:, 0] < region[0]) | (users[:, 0] > region[2]) | (users[:, 1] < region[1]) | (users[:, 1] > region[3])
+                raise InstanceError(
+                    src, "origin", origin.tolist(), f"outside the region {region.tolist()}"
+                )
+            outside = (
+                (users[:, 0] < region[0])
+                | (users[:, 0] > region[2])
+                | (users[:, 1] < region[1])
+                | (users[:, 1] > region[3])
+            )
             if outside.any():
                 i = int(np.argmax(outside))
-                raise InstanceError(src, f"users[{i}]", users[i].tolist(), f"outside the region {region.tolist()}")
-        for name, arr in (("users", users), ("origin", origin), ("region", region), ("pairs", pairs), ("user_radii", user_radii)):
+                raise InstanceError(
+                    src, f"users[{i}]", users[i].tolist(), f"outside the region {region.tolist()}"
+                )
+        for name, arr in (
+            ("users", users),
+            ("origin", origin),
+            ("region", region),
+            ("pairs", pairs),
+            ("user_radii", user_radii),
+        ):
             if arr is not None:
                 arr = np.array(arr)  # own copy: callers' arrays cannot change the instance
                 arr.setflags(write=False)
@@ -243,12 +298,24 @@ class Instance:
             raise InstanceError(source, "<top>", data, "an instance must be a JSON object")
         for key in data:
             if key not in _KEYS:
-                raise InstanceError(source, str(key), data[key], f"unknown field (known: {', '.join(_KEYS)})")
+                raise InstanceError(
+                    source, str(key), data[key], f"unknown field (known: {', '.join(_KEYS)})"
+                )
         if "schema" not in data:
-            raise InstanceError(source, "schema", None, f"missing required field (use {SCHEMA_VERSION})")
+            raise InstanceError(
+                source, "schema", None, f"missing required field (use {SCHEMA_VERSION})"
+            )
         schema = data["schema"]
-        if not (isinstance(schema, int) and not isinstance(schema, bool)) or schema != SCHEMA_VERSION:
-            raise InstanceError(source, "schema", schema, f"unknown schema version (this toolkit reads {SCHEMA_VERSION})")
+        if (
+            not (isinstance(schema, int) and not isinstance(schema, bool))
+            or schema != SCHEMA_VERSION
+        ):
+            raise InstanceError(
+                source,
+                "schema",
+                schema,
+                f"unknown schema version (this toolkit reads {SCHEMA_VERSION})",
+            )
         if "users" not in data:
             raise InstanceError(source, "users", None, "missing required field")
         users = _point_list(source, "users", data["users"], 2)
@@ -259,8 +326,12 @@ class Instance:
         nm = data.get("name", name)
         if not isinstance(nm, str):
             raise InstanceError(source, "name", nm, "must be a string")
-        radius = _number(source, "radius", data["radius"], positive=True) if "radius" in data else None
-        altitude = _number(source, "altitude", data.get("altitude", DEFAULT_ALTITUDE), positive=True)
+        radius = (
+            _number(source, "radius", data["radius"], positive=True) if "radius" in data else None
+        )
+        altitude = _number(
+            source, "altitude", data.get("altitude", DEFAULT_ALTITUDE), positive=True
+        )
         origin = _vector(source, "origin", data["origin"], 2) if "origin" in data else np.zeros(2)
         region = _vector(source, "region", data["region"], 4) if "region" in data else None
         pairs_raw = data.get("pairs", [])
@@ -271,7 +342,9 @@ class Instance:
                 raise InstanceError(source, f"pairs[{k}]", p, "must be a list of two user indices")
             for j, v in enumerate(p):
                 if not isinstance(v, int) or isinstance(v, bool):
-                    raise InstanceError(source, f"pairs[{k}][{j}]", v, "must be an integer user index")
+                    raise InstanceError(
+                        source, f"pairs[{k}][{j}]", v, "must be an integer user index"
+                    )
         pairs = np.array(pairs_raw, dtype=np.int64).reshape(len(pairs_raw), 2)
         radii = None
         if "radii" in data:
@@ -279,7 +352,12 @@ class Instance:
             if not isinstance(raw, list):
                 raise InstanceError(source, "radii", raw, "must be a list of numbers, one per user")
             if len(raw) != users.shape[0]:
-                raise InstanceError(source, "radii", f"<{len(raw)} values>", f"must hold one radius per user ({users.shape[0]})")
+                raise InstanceError(
+                    source,
+                    "radii",
+                    f"<{len(raw)} values>",
+                    f"must hold one radius per user ({users.shape[0]})",
+                )
             for i, v in enumerate(raw):
                 if not _is_number(v):
                     raise InstanceError(source, f"radii[{i}]", v, "must be a number")
@@ -303,7 +381,11 @@ class Instance:
 
         A radius derived from ``channel`` is not written (the channel says it)."""
         assert self.region is not None
-        out: dict[str, Any] = {"schema": SCHEMA_VERSION, "name": self.name, "users": self.users.tolist()}
+        out: dict[str, Any] = {
+            "schema": SCHEMA_VERSION,
+            "name": self.name,
+            "users": self.users.tolist(),
+        }
         if self.radius is not None and self.channel is None:
             out["radius"] = float(self.radius)
         out["altitude"] = float(self.altitude)
@@ -352,11 +434,15 @@ def load_instance(path: str | os.PathLike[str]) -> Instance:
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(source, "<file>", source, f"cannot read: {getattr(exc, 'strerror', None) or exc}") from None
+        raise InstanceError(
+            source, "<file>", source, f"cannot read: {getattr(exc, 'strerror', None) or exc}"
+        ) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise InstanceError(source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}") from None
+        raise InstanceError(
+            source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}"
+        ) from None
     return Instance.from_dict(data, source=source, name=p.stem)
 
 
@@ -370,6 +456,9 @@ def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.write("\n")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, p)
     except BaseException:
         if os.path.exists(tmp):

@@ -89,7 +89,9 @@ def as_stops(stops: ArrayLike, name: str = "stops") -> NDArray[np.float64]:
     return arr
 
 
-def verify(instance: Instance, stops: ArrayLike, *, d2d: bool = False, tol: float = DEFAULT_TOL) -> Coverage:
+def verify(
+    instance: Instance, stops: ArrayLike, *, d2d: bool = False, tol: float = DEFAULT_TOL
+) -> Coverage:
     """Check which users ``stops`` serve.
 
     Parameters

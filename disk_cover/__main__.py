@@ -1,0 +1,43 @@
+"""``python -m disk_cover FILE...``: check instance files and say what each holds.
+
+Exit status 0 when every file is a valid instance, 2 (with one line on stderr per bad file)
+otherwise.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+from disk_cover.cli import ArgumentParser, run
+from disk_cover.errors import DiskCoverError
+from disk_cover.instance import load_instance
+
+PROG = "python -m disk_cover"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = ArgumentParser(prog=PROG, description="Check instance files.")
+    p.add_argument("files", nargs="+")
+    args = p.parse_args(argv)
+    bad = 0
+    for path in args.files:
+        try:
+            inst = load_instance(path)
+        except DiskCoverError as exc:
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            bad += 1
+            continue
+        r = (
+            f"R={inst.radius:g} m"
+            if inst.user_radii is None
+            else f"radii {inst.radii.min():g}-{inst.radii.max():g} m"
+        )
+        print(
+            f"{path}: {inst.n} users, {len(inst.pairs)} pairs, {r}, H={inst.altitude:g} m, S={inst.area / 1e6:g} km^2"
+        )
+    return 2 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(run(main, PROG))
