@@ -7,6 +7,8 @@ check ``verify``, the exact MILP ``solve_milp``, lower bounds and trajectories.
 from disk_cover.channel import coverage_radius
 from disk_cover.errors import DiskCoverError, InstanceError, ParameterError
 from disk_cover.instance import Instance, load_instance, save_instance
+from disk_cover.path import PathResult, plan_path
+from disk_cover.refine import RefineResult, refine_path
 from disk_cover.status import Status
 from disk_cover.verify import Coverage, verify
 
@@ -16,9 +18,13 @@ __all__ = [
     "Instance",
     "InstanceError",
     "ParameterError",
+    "PathResult",
+    "RefineResult",
     "Status",
     "coverage_radius",
     "load_instance",
+    "plan_path",
+    "refine_path",
     "save_instance",
     "verify",
 ]

@@ -1,0 +1,328 @@
+"""A proven optimal tour or open path on a distance matrix: a MILP on HiGHS with
+subtour elimination constraints added as they are violated.
+
+Formulation (symmetric TSP on the complete graph over the node set V, edges e = {i, j}):
+
+    min  sum_e c_e x_e
+    s.t. sum_{e in delta(v)} x_e = 2                  for every v in V      (degree)
+         sum_{e subset S}   x_e <= |S| - 1            for S in the cut pool (subtours)
+         x_e in {0, 1}
+
+Every tour satisfies all subtour elimination constraints (SECs), so with any subset of
+them the problem is a relaxation of the TSP and its optimum (or HiGHS's dual bound) is a
+proven lower bound. An integral solution whose support is one cycle is a tour; if it is
+optimal for the relaxation it is optimal for the TSP. So:
+
+1. LP phase: solve the LP relaxation; separate SECs exactly (the support graph is
+   disconnected, or a global minimum cut of weight < 2, found by |V| - 1 maximum flows
+   from node 0) and add them until none is violated.
+2. MILP phase: solve the MILP with the pool, seeded with an incumbent tour; if the
+   solution has subtours add one SEC per component and solve again; stop when it is one
+   cycle. Status OPTIMAL only when HiGHS proved the last MILP optimal and its solution is
+   one cycle. On the time limit: the best tour known (the seed, or a tour HiGHS found) and
+   the best bound of any solve, status TIME_LIMIT.
+
+Open path with a fixed start (node 0) and a free end: a dummy node D is added with
+c(D, v) = 0 for every v, and x_{D,0} is fixed to 1. A tour through D is then
+D -> 0 -> ... -> last -> D, of cost equal to the open path 0 -> ... -> last, and every open
+path from 0 gives such a tour: the two problems have the same optimum.
+
+Tolerances: HiGHS's mip_rel_gap and mip_abs_gap are set to 1e-9, so OPTIMAL means proven
+to within 1e-9 (relative) of the floating-point objective; on an integer matrix (TSPLIB's
+rounded metric) HiGHS detects the integral objective and the proof is exact.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import connected_components, maximum_flow
+
+from disk_cover.status import Status
+
+__all__ = ["ExactTour", "solve_exact"]
+
+_GAP = 1e-9
+_CUT_EPS = 1e-6  # an SEC is violated when the cut weight is below 2 - _CUT_EPS
+_FLOW_SCALE = 1_000_000  # maximum_flow wants integer capacities
+
+
+@dataclass(frozen=True)
+class ExactTour:
+    """What :func:`solve_exact` found.
+
+    order: the visiting order of nodes 1..N-1, as indices 0..N-2 (node k is index k-1).
+    length: its cost in the matrix.
+    bound: a proven lower bound on the optimum.
+    status: OPTIMAL (proven) or TIME_LIMIT.
+    milp_solves, lp_solves, cuts: counts that explain the work.
+    """
+
+    order: NDArray[np.int64]
+    length: float
+    bound: float
+    status: Status
+    milp_solves: int
+    lp_solves: int
+    cuts: int
+
+
+def _order_cost(dist: NDArray[np.float64], order: NDArray[np.int64], closed: bool) -> float:
+    nodes = np.concatenate([[0], order + 1, [0]]) if closed else np.concatenate([[0], order + 1])
+    return float(dist[nodes[:-1], nodes[1:]].sum())
+
+
+class _Model:
+    """The HiGHS model over the edges of the complete graph on ``v`` nodes."""
+
+    def __init__(self, cost: NDArray[np.float64], v: int) -> None:
+        import highspy
+
+        self.highspy = highspy
+        self.v = v
+        iu, ju = np.triu_indices(v, k=1)
+        self.iu, self.ju = iu, ju
+        self.edge = np.full((v, v), -1, dtype=np.int64)
+        self.edge[iu, ju] = np.arange(iu.size)
+        self.edge[ju, iu] = np.arange(iu.size)
+        ne = iu.size
+        self.ne = ne
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("mip_rel_gap", _GAP)
+        h.setOptionValue("mip_abs_gap", _GAP)
+        h.setOptionValue("random_seed", 0)
+        h.addCols(ne, cost.astype(np.float64), np.zeros(ne), np.ones(ne), 0, np.zeros(0, np.int32),
+                  np.zeros(0, np.int32), np.zeros(0))
+        # degree rows: row v holds the edges incident to v
+        rows = np.concatenate([iu, ju])
+        cols = np.concatenate([np.arange(ne), np.arange(ne)])
+        a = csr_matrix((np.ones(2 * ne), (rows, cols)), shape=(v, ne))
+        h.addRows(v, np.full(v, 2.0), np.full(v, 2.0), a.nnz, a.indptr[:-1].astype(np.int32),
+                  a.indices.astype(np.int32), a.data)
+        self.h = h
+        self.cuts = 0
+        self.integer = False
+
+    def fix(self, i: int, j: int) -> None:
+        """x_{ij} = 1."""
+        self.h.changeColBounds(int(self.edge[i, j]), 1.0, 1.0)
+
+    def add_sec(self, sets: list[NDArray[np.int64]]) -> None:
+        """sum_{e subset S} x_e <= |S| - 1 for each S (written on the smaller side)."""
+        starts, idx, ups = [], [], []
+        nnz = 0
+        for s in sets:
+            if s.size > self.v // 2:
+                mask = np.ones(self.v, dtype=bool)
+                mask[s] = False
+                s = np.nonzero(mask)[0]
+            if s.size < 2:
+                continue
+            a, b = np.triu_indices(s.size, k=1)
+            e = self.edge[s[a], s[b]]
+            starts.append(nnz)
+            idx.append(e)
+            ups.append(s.size - 1.0)
+            nnz += e.size
+        if not starts:
+            return
+        k = len(starts)
+        self.h.addRows(k, np.full(k, -np.inf), np.asarray(ups), nnz,
+                       np.asarray(starts, dtype=np.int32),
+                       np.concatenate(idx).astype(np.int32), np.ones(nnz))
+        self.cuts += k
+
+    def set_integer(self) -> None:
+        kind = np.full(self.ne, self.highspy.HighsVarType.kInteger)
+        self.h.changeColsIntegrality(self.ne, np.arange(self.ne, dtype=np.int32), kind)
+        self.integer = True
+
+    def solve(self, time_limit: float) -> tuple[str, NDArray[np.float64] | None, float]:
+        """Run; returns ('optimal' | 'limit' | 'other', x or None, dual bound)."""
+        h = self.h
+        h.setOptionValue("time_limit", max(time_limit, 1e-3))
+        h.run()
+        ms = h.getModelStatus()
+        s = self.highspy.HighsModelStatus
+        info = h.getInfo()
+        sol = h.getSolution()
+        has_x = bool(sol.value_valid)
+        x = np.asarray(sol.col_value, dtype=np.float64) if has_x else None
+        if ms == s.kOptimal:
+            bound = float(info.mip_dual_bound if self.integer else info.objective_function_value)
+            return "optimal", x, bound
+        if ms in (s.kTimeLimit, s.kInterrupt, s.kIterationLimit, s.kSolutionLimit):
+            db = float(info.mip_dual_bound)
+            return "limit", x, db if np.isfinite(db) else -np.inf
+        return "other", x, -np.inf
+
+
+def _components(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
+                x: NDArray[np.float64], thresh: float) -> tuple[int, NDArray[np.int32]]:
+    on = x > thresh
+    g = coo_matrix((np.ones(int(on.sum())), (iu[on], ju[on])), shape=(v, v))
+    k, labels = connected_components(g, directed=False)
+    return int(k), labels
+
+
+def _min_cut_sets(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
+                  x: NDArray[np.float64]) -> list[NDArray[np.int64]]:
+    """Node sets S (containing node 0) whose cut weight x(delta(S)) < 2 - eps, from the
+    maximum flows 0 -> t for every t (the global minimum cut separates 0 from some t)."""
+    on = x > 1e-9
+    cap = np.rint(x[on] * _FLOW_SCALE).astype(np.int32)
+    r = np.concatenate([iu[on], ju[on]])
+    c = np.concatenate([ju[on], iu[on]])
+    g = csr_matrix((np.concatenate([cap, cap]), (r, c)), shape=(v, v))
+    g.sum_duplicates()
+    limit = (2.0 - _CUT_EPS) * _FLOW_SCALE
+    found: list[NDArray[np.int64]] = []
+    seen: set[bytes] = set()
+    cut_side = np.zeros(v, dtype=bool)
+    for t in range(1, v):
+        if cut_side[t]:
+            continue  # t already separated from 0 by a violated cut found this round
+        res = maximum_flow(g, 0, t)
+        if res.flow_value >= limit:
+            continue
+        resid = g - res.flow
+        resid.data[resid.data < 0] = 0
+        resid.eliminate_zeros()
+        # the source side: nodes reachable from 0 in the residual graph
+        side = _reachable(resid, 0)
+        key = side.tobytes()
+        if key not in seen:
+            seen.add(key)
+            found.append(np.nonzero(side)[0].astype(np.int64))
+            cut_side |= ~side
+    return found
+
+
+def _reachable(g: csr_matrix, source: int) -> NDArray[np.bool_]:
+    from scipy.sparse.csgraph import breadth_first_order
+
+    nodes = breadth_first_order(g, source, directed=True, return_predecessors=False)
+    out = np.zeros(g.shape[0], dtype=bool)
+    out[nodes] = True
+    return out
+
+
+def _edges_to_order(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
+                    x: NDArray[np.float64], n: int, closed: bool) -> NDArray[np.int64]:
+    """Walk the cycle from node 0 (away from the dummy node n when open)."""
+    on = x > 0.5
+    adj: list[list[int]] = [[] for _ in range(v)]
+    for a, b in zip(iu[on].tolist(), ju[on].tolist(), strict=True):
+        adj[a].append(b)
+        adj[b].append(a)
+    prev, here = (n, 0) if not closed else (adj[0][1], 0)
+    order = []
+    for _ in range(n - 1):
+        nxt = adj[here][0] if adj[here][0] != prev else adj[here][1]
+        order.append(nxt - 1)
+        prev, here = here, nxt
+    return np.asarray(order, dtype=np.int64)
+
+
+def _tour_x(model: _Model, order: NDArray[np.int64], closed: bool, n: int) -> NDArray[np.float64]:
+    nodes = np.concatenate([[0], order + 1, [0] if closed else [n, 0]])
+    x = np.zeros(model.ne)
+    x[model.edge[nodes[:-1], nodes[1:]]] = 1.0
+    return x
+
+
+def solve_exact(
+    dist: NDArray[np.float64],
+    *,
+    closed: bool,
+    time_limit: float,
+    seed_order: NDArray[np.int64] | None = None,
+) -> ExactTour:
+    """A proven optimal visiting order of nodes 1..N-1 from node 0 for ``dist``.
+
+    dist: (N, N) symmetric non-negative distances (floats, or integers such as TSPLIB's
+        rounded metric), node 0 the start.
+    closed: a tour back to node 0, or an open path ending anywhere.
+    time_limit: seconds for the whole solve.
+    seed_order: an incumbent order (indices 0..N-2), e.g. from OR-Tools.
+    """
+    t_end = time.perf_counter() + time_limit
+    dist = np.asarray(dist, dtype=np.float64)
+    n = dist.shape[0]
+    m = n - 1
+    if m <= 1 or (closed and m == 2):
+        order = np.arange(m, dtype=np.int64)
+        cost = _order_cost(dist, order, closed)
+        return ExactTour(order, cost, cost, Status.OPTIMAL, 0, 0, 0)
+    if closed:
+        v = n
+        full = dist
+    else:
+        v = n + 1
+        full = np.zeros((v, v))
+        full[:n, :n] = dist
+    model = _Model(full[np.triu_indices(v, k=1)], v)
+    if not closed:
+        model.fix(0, n)  # the dummy end node D = n sits next to the origin
+    iu, ju = model.iu, model.ju
+
+    best = seed_order if seed_order is not None else np.arange(m, dtype=np.int64)
+    best_cost = _order_cost(dist, best, closed)
+    bound = -np.inf
+    lp_solves = milp_solves = 0
+
+    def remaining() -> float:
+        return t_end - time.perf_counter()
+
+    def result(status: Status) -> ExactTour:
+        b = min(max(bound, 0.0), best_cost)
+        return ExactTour(best, best_cost, b, status, milp_solves, lp_solves, model.cuts)
+
+    # 1. LP phase: exact SEC separation on the relaxation
+    while remaining() > 0:
+        state, x, lb = model.solve(remaining())
+        lp_solves += 1
+        if state != "optimal" or x is None:
+            break
+        bound = max(bound, lb)
+        k, labels = _components(v, iu, ju, x, 1e-9)
+        if k > 1:
+            sets = [np.nonzero(labels == c)[0].astype(np.int64) for c in range(k)]
+            model.add_sec(sets if k > 2 else sets[:1])
+            continue
+        sets = _min_cut_sets(v, iu, ju, x)
+        if not sets:
+            break
+        model.add_sec(sets)
+    if remaining() <= 0:
+        return result(Status.TIME_LIMIT)
+
+    # 2. MILP phase: integer solutions, SECs for their subtours, until one cycle
+    model.set_integer()
+    while remaining() > 0:
+        start = np.flatnonzero(_tour_x(model, best, closed, n)).astype(np.int32)
+        model.h.setSolution(start.size, start, np.ones(start.size))
+        state, x, lb = model.solve(remaining())
+        milp_solves += 1
+        bound = max(bound, lb)
+        if x is None:
+            break
+        k, labels = _components(v, iu, ju, x, 0.5)
+        if k == 1:
+            order = _edges_to_order(v, iu, ju, x, n, closed)
+            cost = _order_cost(dist, order, closed)
+            if cost < best_cost:
+                best, best_cost = order, cost
+            if state == "optimal":
+                return result(Status.OPTIMAL)
+            break
+        if state != "optimal":
+            break
+        sets = [np.nonzero(labels == c)[0].astype(np.int64) for c in range(k)]
+        model.add_sec(sets if k > 2 else sets[:1])
+    return result(Status.TIME_LIMIT)
