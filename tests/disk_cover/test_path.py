@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -168,7 +169,7 @@ def test_tsplib_reader_rejects_other_metrics(tmp_path: Path) -> None:
 # --------------------------------------------------------------- bad input
 @pytest.mark.parametrize("method", METHODS)
 def test_no_stops(method: str) -> None:
-    empties: list[object] = [[], np.zeros((0, 2))]
+    empties: list[Any] = [[], np.zeros((0, 2))]
     for empty in empties:
         r = plan_path(ORIGIN, empty, method=method)
         assert r.order.tolist() == [] and r.length == 0.0
