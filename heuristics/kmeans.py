@@ -1,0 +1,567 @@
+"""The paper's K-means trajectory planning (section 3.2, Figs. 2 and 3).
+
+Step 1  K initial cluster centres, pairwise at least d_gamma = sqrt(S / K) apart (eq. 9).
+Step 2  K-means (scikit-learn's ``KMeans`` from those centres, ``n_init=1``) gives the
+        initial SPs; the initial trajectory is the minimum path selection (nearest next SP)
+        from the origin through them, of length L_i.
+Step 3  ``verify`` the initial SPs. In d2d mode an uncovered user whose D2D partner is
+        covered needs nothing (strategy 1).
+Step 4  For every user still unserved, a new SP (:func:`new_stop_for`) on or near the
+        trajectory segment AB assigned to it (:func:`add_stop_points`):
+          strategy 2: dist(user, AB) <= R: the foot E of the perpendicular from the user on
+                      AB; the trajectory is unchanged;
+          strategy 3: otherwise C (on the line from the user to B) and D (on the
+                      perpendicular from the user to AB), both at distance R from the
+                      user; keep the one with the shorter AC + CB or AD + DB; when B is the
+                      last SP, F instead.
+Step 5  The final trajectory: the minimum path selection again, from the origin through all
+        SPs (length L_f).
+
+With ``k=None`` K is swept upward from 3, as the paper does, until the initial SPs alone
+serve everyone; every K's plan is kept (:func:`kmeans_sweep`) and the best returned.
+
+Choices where the paper leaves room (each is a parameter; the README lists them too):
+
+* d_gamma rule (``init_tries``, ``init_relax``): centres are users, drawn by a seeded
+  random scan that accepts a user when it is at least d_gamma from every centre accepted
+  so far. When a scan ends with fewer than K centres another random scan is tried, up to
+  ``init_tries`` scans; then d_gamma is relaxed to ``init_relax * d_gamma`` and the scans
+  start again. The d_gamma finally met is in ``plan.params["d_gamma_used"]``.
+* Which trajectory the segments AB come from (``segments``): ``"initial"`` (default; the
+  paper's step 4 relates the uncovered users to the initial SPs) uses the segments of the
+  initial trajectory throughout; ``"current"`` uses the trajectory as updated by every SP
+  added so far (E splits AB in AE, EB; C or D splits it in AC, CB; F appends BF).
+* Whether the origin's leg counts as a segment (``origin_leg``, default True: the UAV flies
+  it, so an SP on it leaves the trajectory unchanged just as one between two SPs does;
+  A is then the origin).
+* Which segment AB serves a user: the nearest segment of that trajectory (Euclidean distance
+  from the user to the closed segment; ties to the earlier segment).
+* In what order unserved users are handled (``user_order``): ``"distance"`` (default;
+  Fig. 2 treats DU_3, nearer AB, first) handles next the unserved user nearest the
+  trajectory; ``"index"`` by user index. Coverage is re-checked after every added SP, so a
+  user that a new SP covers (or, in d2d mode, whose partner it covers) adds nothing.
+* E is the point of segment AB nearest the user: the foot of the perpendicular, or an end
+  of AB when the foot falls outside the segment (the decision "within R of AB" uses the
+  distance to the segment). D is on the perpendicular from the user to the line AB, as
+  drawn in Fig. 2, even when its foot falls outside the segment (then C often wins); if
+  the user lies on the line AB itself, D is taken towards the nearest point of AB. Ties
+  between C and D go to D.
+* F: when B is the last SP of the trajectory, the point at distance R from the user on the
+  line from the user to B (the nearest point to B that covers the user), visited after B.
+  It is where C would be, but the UAV flies on from B to it instead of detouring through
+  it between A and B, so no comparison is needed.
+* Per-user radii: the radius of the user being handled.
+* The final path (``final_path``): ``"nearest"`` (default, step 5) rebuilds the minimum
+  path selection through all SPs; ``"insert"`` keeps the initial trajectory and inserts
+  every added SP into its segment where it lengthens the trajectory least (so E's leave
+  L_f = L_i), F's after the last SP.
+* The sweep (``k=None``): K = 3, 4, ... up to ``k_max`` (and at most the number of
+  distinct users); it stops at the first K whose initial SPs alone serve everyone in the
+  plan's mode, or at ``k_max`` if none does. The best plan is the one that serves
+  everyone with the fewest SPs, then the shortest L_f, then the smaller K.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from sklearn.cluster import KMeans
+
+from disk_cover.errors import ParameterError
+from disk_cover.instance import Instance
+from disk_cover.path import plan_path
+from disk_cover.verify import DEFAULT_TOL, as_stops, verify
+from heuristics.plan import AddedStop, Plan, Strategy, make_plan
+
+__all__ = [
+    "kmeans_plan",
+    "kmeans_sweep",
+    "initial_centres",
+    "initial_stops",
+    "add_stop_points",
+    "new_stop_for",
+    "segment_distances",
+    "d_gamma",
+]
+
+Segments = Literal["initial", "current"]
+UserOrder = Literal["distance", "index"]
+FinalPath = Literal["nearest", "insert"]
+
+K_MIN = 3
+"""The paper's sweep starts at K = 3."""
+
+ORIGIN = -1
+"""Index of the origin in a trajectory's list of SP indices."""
+
+
+# ------------------------------------------------------------------ geometry
+def segment_distances(
+    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Distances from every point to every closed segment AB, and the parameters t in
+    [0, 1] of the nearest points A + t (B - A).
+
+    points (p, 2), a and b (s, 2); returns two (p, s) arrays. O(p s), vectorised.
+    """
+    ab = b - a  # (s, 2)
+    ab2 = np.einsum("ij,ij->i", ab, ab)  # (s,)
+    ap = points[:, None, :] - a[None, :, :]  # (p, s, 2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.einsum("psk,sk->ps", ap, ab) / ab2
+    t = np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
+    q = a[None, :, :] + t[:, :, None] * ab[None, :, :]
+    d = np.linalg.norm(points[:, None, :] - q, axis=2)
+    return d, t
+
+
+def d_gamma(area: float, k: int) -> float:
+    """Eq. (9): d_gamma = sqrt(S / K), the least distance between initial centres."""
+    return float(np.sqrt(area / k))
+
+
+def new_stop_for(
+    user: ArrayLike, a: ArrayLike, b: ArrayLike, radius: float, *, is_last: bool
+) -> tuple[NDArray[np.float64], Strategy]:
+    """The new SP for one uncovered user assigned to segment AB (strategies 2 and 3).
+
+    Parameters
+    ----------
+    user: (2,) the user's location (D_3 or D_5 in Fig. 2).
+    a, b: (2,) the segment's ends, in flying order (A may be the origin).
+    radius: the user's coverage radius R.
+    is_last: B is the last SP of the trajectory.
+
+    Returns the new SP and the strategy that placed it:
+
+    * E when dist(user, AB) <= R: the point of AB nearest the user (the foot of the
+      perpendicular when it falls inside AB);
+    * F when B is the last SP: ``user + R (B - user) / |B - user|``;
+    * otherwise C = ``user + R (B - user) / |B - user|`` or D = ``user + R (P - user) /
+      |P - user|`` with P the foot of the perpendicular from the user on the line AB (the
+      point of AB nearest the user if the user lies on that line), whichever gives the
+      shorter |AX| + |XB| (ties to D).
+    """
+    p = np.asarray(user, dtype=np.float64).reshape(2)
+    pa = np.asarray(a, dtype=np.float64).reshape(2)
+    pb = np.asarray(b, dtype=np.float64).reshape(2)
+    d, t = segment_distances(p[None, :], pa[None, :], pb[None, :])
+    q = pa + t[0, 0] * (pb - pa)
+    if d[0, 0] <= radius:
+        return q, Strategy.E
+    to_b = pb - p
+    c = p + radius * to_b / np.linalg.norm(to_b)
+    if is_last:
+        return c, Strategy.F
+    ab = pb - pa
+    ab2 = float(ab @ ab)
+    foot = pa + (float((p - pa) @ ab) / ab2) * ab if ab2 > 0 else pa  # on the line AB
+    to_foot = foot - p
+    if np.linalg.norm(to_foot) <= 1e-9 * max(1.0, radius):  # the user is on the line AB
+        to_foot = q - p
+    dd = p + radius * to_foot / np.linalg.norm(to_foot)
+    via_c = np.linalg.norm(c - pa) + np.linalg.norm(pb - c)
+    via_d = np.linalg.norm(dd - pa) + np.linalg.norm(pb - dd)
+    if via_c < via_d:
+        return c, Strategy.C
+    return dd, Strategy.D
+
+
+# ------------------------------------------------------------------ steps 1-2
+def initial_centres(
+    users: NDArray[np.float64],
+    k: int,
+    min_distance: float,
+    *,
+    seed: int | np.random.Generator = 0,
+    tries: int = 20,
+    relax: float = 0.9,
+) -> tuple[NDArray[np.float64], float]:
+    """Step 1: K users pairwise at least ``min_distance`` (d_gamma) apart.
+
+    A random scan of the users (seeded) accepts each user that is at least the distance
+    from every centre accepted so far. When a scan ends with fewer than K centres, another
+    random scan is tried, ``tries`` scans in all; then the distance is relaxed to
+    ``relax`` times itself and the scans start again. Returns the (k, 2) centres and the
+    distance finally met. Needs K <= the number of distinct users (then a small enough
+    distance always succeeds). O(tries k n) per level, vectorised over users.
+    """
+    rng = np.random.default_rng(seed)
+    n = users.shape[0]
+    dist = float(min_distance)
+    while True:
+        for _ in range(tries):
+            perm = rng.permutation(n)
+            pts = users[perm]
+            mind = np.full(n, np.inf)
+            chosen: list[int] = []
+            for _j in range(k):
+                ok = np.flatnonzero(mind >= dist)
+                if ok.size == 0:
+                    break
+                i = int(ok[0])
+                chosen.append(i)
+                mind = np.minimum(mind, np.linalg.norm(pts - pts[i], axis=1))
+            if len(chosen) == k:
+                return pts[chosen].copy(), dist
+        if dist < 1e-9:  # cannot happen when k <= the distinct users; a guard against loops
+            raise ParameterError("k", k, "more initial centres than distinct users")
+        dist *= relax
+
+
+def _distinct_users(instance: Instance) -> int:
+    return int(np.unique(instance.users, axis=0).shape[0])
+
+
+def initial_stops(
+    instance: Instance,
+    k: int,
+    *,
+    seed: int = 0,
+    init_tries: int = 20,
+    init_relax: float = 0.9,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """Steps 1 and 2: the initial centres and the K-means cluster centres from them.
+
+    Returns (initial SPs (k, 2), initial centres (k, 2), the d_gamma met). K-means is
+    scikit-learn's ``KMeans(init=centres, n_init=1)`` (Lloyd's iterations to convergence
+    on the SSE of eq. (7)).
+    """
+    centres, met = initial_centres(
+        instance.users,
+        k,
+        d_gamma(instance.area, k) if instance.area > 0 else 0.0,
+        seed=np.random.default_rng([seed, k]),
+        tries=init_tries,
+        relax=init_relax,
+    )
+    km = KMeans(n_clusters=k, init=centres, n_init=1, random_state=seed).fit(instance.users)
+    return np.asarray(km.cluster_centers_, dtype=np.float64), centres, met
+
+
+# ------------------------------------------------------------------ step 4
+def _cheapest_gap(
+    chain: list[int], pts: dict[int, NDArray[np.float64]], x: NDArray[np.float64]
+) -> int:
+    """Position i in ``chain`` such that inserting x between chain[i] and chain[i + 1]
+    adds the least length (ties to the first)."""
+    c = np.array([pts[i] for i in chain])
+    u, v = c[:-1], c[1:]
+    extra = (
+        np.linalg.norm(u - x, axis=1)
+        + np.linalg.norm(v - x, axis=1)
+        - np.linalg.norm(v - u, axis=1)
+    )
+    return int(np.argmin(np.round(extra, 9)))
+
+
+def add_stop_points(
+    instance: Instance,
+    stops: ArrayLike,
+    order: ArrayLike,
+    *,
+    d2d: bool = True,
+    segments: Segments = "initial",
+    origin_leg: bool = True,
+    user_order: UserOrder = "distance",
+    tol: float = DEFAULT_TOL,
+) -> tuple[list[AddedStop], list[int]]:
+    """Step 4: new SPs for every user the SPs ``stops`` leave unserved.
+
+    ``order`` is the trajectory's visiting order of ``stops`` (from the origin). Returns
+    the added SPs, in the order they were added, and the trajectory with them inserted, as
+    indices into ``stops`` followed by the added SPs (no origin), E and C/D between the
+    ends of their segment where they lengthen it least, F after the last SP.
+
+    Loop: the unserved users (``verify``'s rule, with this mode's D2D relaxation) are
+    handled one at a time, nearest the trajectory first (``user_order="distance"``); each
+    gets :func:`new_stop_for` on its nearest segment, and the coverage is updated by the
+    new SP before the next user is chosen. Every handled user is covered by its own SP
+    (at distance at most R), so the loop ends after at most n SPs; in practice one per
+    uncovered patch. O(n s) per added SP, vectorised (s segments).
+    """
+    base = as_stops(stops)
+    traj = [int(i) for i in np.asarray(order, dtype=np.int64)]
+    m0 = base.shape[0]
+    if m0 == 0:
+        raise ParameterError("stops", stops, "step 4 needs at least one initial SP")
+    pts: dict[int, NDArray[np.float64]] = {i: base[i] for i in range(m0)}
+    pts[ORIGIN] = np.asarray(instance.origin, dtype=np.float64)
+    users, radii, partner = instance.users, instance.radii, instance.partner
+
+    def chain_segments(chain: list[int]) -> list[tuple[int, int]]:
+        full = [ORIGIN, *chain]
+        segs = list(zip(full[:-1], full[1:], strict=True))
+        if not origin_leg and len(segs) > 1:
+            segs = segs[1:]
+        return segs
+
+    seg_list = chain_segments(traj)  # with "initial", fixed for the whole loop
+    last_initial = traj[-1]
+
+    covered = np.array(verify(instance, base, tol=tol).covered, dtype=bool)
+    has_partner = partner >= 0
+
+    def unserved() -> NDArray[np.int64]:
+        served = covered.copy()
+        if d2d:
+            served[has_partner] |= covered[partner[has_partner]]
+        return np.flatnonzero(~served)
+
+    added: list[AddedStop] = []
+    pending = unserved()
+    while pending.size:
+        a_pts = np.array([pts[s[0]] for s in seg_list])
+        b_pts = np.array([pts[s[1]] for s in seg_list])
+        d, _ = segment_distances(users[pending], a_pts, b_pts)
+        nearest_seg = np.argmin(d, axis=1)
+        if user_order == "distance":
+            j = int(np.argmin(d[np.arange(pending.size), nearest_seg]))
+        else:
+            j = 0
+        u = int(pending[j])
+        sa, sb = seg_list[int(nearest_seg[j])]
+        last = traj[-1] if segments == "current" else last_initial
+        point, strategy = new_stop_for(
+            users[u], pts[sa], pts[sb], float(radii[u]), is_last=sb == last
+        )
+        idx = m0 + len(added)
+        pts[idx] = point
+        added.append(AddedStop(point, strategy, u, pts[sa].copy(), pts[sb].copy()))
+        # insert into the trajectory
+        if strategy is Strategy.F:
+            traj.append(idx)
+        else:
+            full = [ORIGIN, *traj]
+            lo, hi = full.index(sa), full.index(sb)
+            sub = full[lo : hi + 1]
+            at = lo + _cheapest_gap(sub, pts, point)
+            full.insert(at + 1, idx)
+            traj = full[1:]
+        if segments == "current":
+            seg_list = chain_segments(traj)
+        # re-check coverage with the new SP (the handled user is always covered by it)
+        near = np.linalg.norm(users[pending] - point, axis=1) <= radii[pending] + tol
+        covered[pending[near]] = True
+        covered[u] = True
+        pending = unserved()
+    return added, traj
+
+
+# ------------------------------------------------------------------ plans
+def _check(
+    k: int | None,
+    k_max: int,
+    segments: str,
+    user_order: str,
+    final_path: str,
+    init_tries: int,
+    init_relax: float,
+) -> None:
+    if k is not None and (isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1):
+        raise ParameterError("k", k, "must be an integer >= 1 or None (sweep K from 3)")
+    if isinstance(k_max, bool) or not isinstance(k_max, (int, np.integer)) or k_max < 1:
+        raise ParameterError("k_max", k_max, "must be an integer >= 1")
+    if segments not in ("initial", "current"):
+        raise ParameterError("segments", segments, "must be 'initial' or 'current'")
+    if user_order not in ("distance", "index"):
+        raise ParameterError("user_order", user_order, "must be 'distance' or 'index'")
+    if final_path not in ("nearest", "insert"):
+        raise ParameterError("final_path", final_path, "must be 'nearest' or 'insert'")
+    if (
+        isinstance(init_tries, bool)
+        or not isinstance(init_tries, (int, np.integer))
+        or init_tries < 1
+    ):
+        raise ParameterError("init_tries", init_tries, "must be an integer >= 1")
+    if not (isinstance(init_relax, (int, float)) and 0 < init_relax < 1):
+        raise ParameterError("init_relax", init_relax, "must be a number in (0, 1)")
+
+
+def _plan_for_k(
+    instance: Instance,
+    k: int,
+    *,
+    d2d: bool,
+    seed: int,
+    segments: Segments,
+    origin_leg: bool,
+    user_order: UserOrder,
+    final_path: FinalPath,
+    init_tries: int,
+    init_relax: float,
+) -> Plan:
+    t0 = time.perf_counter()
+    sps, centres, met = initial_stops(
+        instance, k, seed=seed, init_tries=init_tries, init_relax=init_relax
+    )
+    iorder = plan_path(instance.origin, sps, method="nearest").order
+    added, inserted = add_stop_points(
+        instance,
+        sps,
+        iorder,
+        d2d=d2d,
+        segments=segments,
+        origin_leg=origin_leg,
+        user_order=user_order,
+    )
+    if final_path == "nearest":
+        everything = np.vstack([sps, np.array([a.point for a in added])]) if added else sps
+        forder = plan_path(instance.origin, everything, method="nearest").order
+    else:
+        forder = np.asarray(inserted, dtype=np.int64)
+    params = {
+        "K": k,
+        "d_gamma": d_gamma(instance.area, k),
+        "d_gamma_used": met,
+        "seed": seed,
+        "segments": segments,
+        "origin_leg": origin_leg,
+        "user_order": user_order,
+        "final_path": final_path,
+        "initial_centres": centres.tolist(),
+    }
+    return make_plan(
+        instance,
+        method="kmeans",
+        d2d=d2d,
+        initial_stops=sps,
+        initial_order=iorder,
+        added=added,
+        final_order=forder,
+        runtime=time.perf_counter() - t0,
+        params=params,
+    )
+
+
+def _best(plans: Sequence[Plan]) -> Plan:
+    return min(plans, key=lambda p: (not p.all_served, p.n_stops, p.length, p.params["K"]))
+
+
+def kmeans_sweep(
+    instance: Instance,
+    *,
+    d2d: bool = True,
+    seed: int = 0,
+    k_max: int = 60,
+    segments: Segments = "initial",
+    origin_leg: bool = True,
+    user_order: UserOrder = "distance",
+    final_path: FinalPath = "nearest",
+    init_tries: int = 20,
+    init_relax: float = 0.9,
+) -> tuple[Plan, ...]:
+    """The paper's sweep: one plan for each K = 3, 4, ... until the initial SPs alone serve
+    every user in the plan's mode (that K included), or K = ``k_max``, or K = the number
+    of distinct users. Parameters as :func:`kmeans_plan`."""
+    _check(None, k_max, segments, user_order, final_path, init_tries, init_relax)
+    top = min(int(k_max), _distinct_users(instance))
+    plans: list[Plan] = []
+    for k in range(min(K_MIN, top), top + 1):
+        plan = _plan_for_k(
+            instance,
+            k,
+            d2d=d2d,
+            seed=seed,
+            segments=segments,
+            origin_leg=origin_leg,
+            user_order=user_order,
+            final_path=final_path,
+            init_tries=init_tries,
+            init_relax=init_relax,
+        )
+        plans.append(plan)
+        if plan.initial_coverage.all_served:
+            break
+    return tuple(plans)
+
+
+def kmeans_plan(
+    instance: Instance,
+    *,
+    k: int | None = None,
+    d2d: bool = True,
+    seed: int = 0,
+    k_max: int = 60,
+    segments: Segments = "initial",
+    origin_leg: bool = True,
+    user_order: UserOrder = "distance",
+    final_path: FinalPath = "nearest",
+    init_tries: int = 20,
+    init_relax: float = 0.9,
+) -> Plan:
+    """The paper's K-means trajectory planning (section 3.2): steps 1 to 5.
+
+    Parameters
+    ----------
+    instance: the users, their radii, pairs, the origin and the region (area S).
+    k: the number K of initial cluster centres; None sweeps K from 3 (see
+        :func:`kmeans_sweep`) and returns the best plan, with every K's plan in
+        ``plan.sweep``.
+    d2d: the coverage mode; True (the paper's) lets a user be served by its covered D2D
+        partner (strategy 1), False asks every user to be covered directly.
+    seed: seeds the draw of the initial centres (and scikit-learn's ``random_state``).
+    k_max: the largest K of the sweep.
+    segments, origin_leg, user_order, final_path: the step 4 and 5 choices listed in
+        this module's docstring.
+    init_tries, init_relax: the fallback of the d_gamma rule (module docstring).
+
+    Returns a :class:`~heuristics.plan.Plan` whose coverage comes from ``verify``; its
+    ``params`` hold K, d_gamma (eq. 9), the d_gamma met, the initial centres and the
+    choices.
+
+    Notes
+    -----
+    A heuristic: no bound on the SP count (``plan.bound`` is None). Step 4 serves every
+    user it handles, so the plan serves everyone; ``verify`` checks it. Cost per K: one
+    K-means (O(n K) per iteration) and O(n s) per added SP; about a second at 10^4 users
+    for the whole sweep on the paper's setting.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from disk_cover import Instance
+    >>> inst = Instance(users=np.array([[100.0, 100], [1900, 1900], [1900, 100]]),
+    ...                 radius=400.0, region=[0, 0, 2000, 2000])
+    >>> plan = kmeans_plan(inst, k=3)
+    >>> plan.n_stops, plan.status.name
+    (3, 'FEASIBLE')
+    """
+    _check(k, k_max, segments, user_order, final_path, init_tries, init_relax)
+    if k is not None:
+        if k > _distinct_users(instance):
+            raise ParameterError(
+                "k", k, f"more clusters than distinct users ({_distinct_users(instance)})"
+            )
+        return _plan_for_k(
+            instance,
+            int(k),
+            d2d=d2d,
+            seed=seed,
+            segments=segments,
+            origin_leg=origin_leg,
+            user_order=user_order,
+            final_path=final_path,
+            init_tries=init_tries,
+            init_relax=init_relax,
+        )
+    t0 = time.perf_counter()
+    plans = kmeans_sweep(
+        instance,
+        d2d=d2d,
+        seed=seed,
+        k_max=k_max,
+        segments=segments,
+        origin_leg=origin_leg,
+        user_order=user_order,
+        final_path=final_path,
+        init_tries=init_tries,
+        init_relax=init_relax,
+    )
+    best = _best(plans)
+    return replace(best, sweep=plans, runtime=time.perf_counter() - t0)

@@ -1,0 +1,171 @@
+"""Drawing one plan the way the paper's Figs. 4 to 7 do (matplotlib, no display needed).
+
+Legend (the paper's, Fig. 4): D2D pairs as small hollow circles joined by their link, pink
+when the initial trajectory serves them and black otherwise; SPs as red diamonds; added SPs
+as stars (labelled with their strategy E, C, D or F); coverage circles in green; the initial
+trajectory red dotted, the final trajectory black dotted; the origin as a black square.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from disk_cover.instance import Instance
+from heuristics.plan import Plan
+
+__all__ = ["plot_plan", "save_plan_figure", "plan_title"]
+
+PINK = "#e377c2"
+
+
+def plan_title(plan: Plan) -> str:
+    """A one-line summary: method, K, SP counts, L_i and L_f."""
+    k = plan.params.get("K")
+    head = f"{plan.method}" + (f", K = {k}" if k is not None else "")
+    return (
+        f"{head}: {plan.n_stops} SPs ({len(plan.added)} added), "
+        f"$L_i$ = {plan.initial_length:.1f} m, $L_f$ = {plan.length:.1f} m"
+    )
+
+
+def plot_plan(
+    instance: Instance, plan: Plan, ax: Axes | None = None, title: str | None = None
+) -> Axes:
+    """Draw ``plan`` over ``instance`` on ``ax`` (a new figure's axes when None); returns ax."""
+    if ax is None:
+        ax = Figure(figsize=(6.4, 6.4)).add_subplot()
+    users = instance.users
+    served0 = np.asarray(plan.initial_coverage.served)
+    # coverage circles of the final SPs (the common radius, or the largest per-user one)
+    r = instance.radius if instance.radius is not None else float(instance.radii.max())
+    circles = [Circle((float(x), float(y)), r) for x, y in plan.stops]
+    ax.add_collection(
+        PatchCollection(circles, facecolor="none", edgecolor="green", linewidth=0.8, alpha=0.8)
+    )
+    # D2D links
+    if instance.pairs.shape[0]:
+        links = [users[list(pr)] for pr in instance.pairs]
+        ax.add_collection(LineCollection(links, colors="0.5", linewidths=0.6))
+    ax.scatter(
+        users[served0, 0],
+        users[served0, 1],
+        s=18,
+        facecolors="none",
+        edgecolors=PINK,
+        linewidths=1.0,
+        label="DUs served by the initial trajectory",
+    )
+    ax.scatter(
+        users[~served0, 0],
+        users[~served0, 1],
+        s=18,
+        facecolors="none",
+        edgecolors="black",
+        linewidths=1.0,
+        label="DUs not served by it",
+    )
+    if plan.d2d:
+        via = np.asarray(plan.coverage.via_partner)
+        if via.any():
+            ax.scatter(
+                users[via, 0],
+                users[via, 1],
+                s=40,
+                marker="x",
+                color="0.3",
+                linewidths=0.8,
+                label="served through the D2D partner",
+            )
+    init = plan.initial_trajectory
+    final = plan.final_trajectory
+    ax.plot(
+        init[:, 0],
+        init[:, 1],
+        linestyle=":",
+        color="red",
+        linewidth=1.4,
+        label=f"initial trajectory, $L_i$ = {plan.initial_length:.1f} m",
+    )
+    ax.plot(
+        final[:, 0],
+        final[:, 1],
+        linestyle=(0, (1, 3)),
+        color="black",
+        linewidth=1.4,
+        label=f"final trajectory, $L_f$ = {plan.length:.1f} m",
+    )
+    ax.scatter(
+        plan.initial_stops[:, 0],
+        plan.initial_stops[:, 1],
+        marker="D",
+        s=36,
+        color="red",
+        zorder=5,
+        label="SPs",
+    )
+    if plan.added:
+        added = plan.added_stops
+        ax.scatter(
+            added[:, 0],
+            added[:, 1],
+            marker="*",
+            s=140,
+            color="darkorange",
+            edgecolors="black",
+            linewidths=0.5,
+            zorder=6,
+            label="added SPs",
+        )
+        for a in plan.added:
+            ax.annotate(
+                a.strategy.value,
+                (float(a.point[0]), float(a.point[1])),
+                textcoords="offset points",
+                xytext=(5, 5),
+                fontsize=8,
+            )
+    ax.scatter(
+        [instance.origin[0]],
+        [instance.origin[1]],
+        marker="s",
+        s=36,
+        color="black",
+        zorder=6,
+        label="origin",
+    )
+    reg = instance.region
+    assert reg is not None
+    pad = 0.05 * max(reg[2] - reg[0], reg[3] - reg[1], 1.0)
+    ax.set_xlim(reg[0] - pad, reg[2] + pad)
+    ax.set_ylim(reg[1] - pad, reg[3] + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(plan_title(plan) if title is None else title, fontsize=9)
+    ax.legend(loc="upper right", fontsize=6, framealpha=0.85)
+    return ax
+
+
+def save_plan_figure(
+    instance: Instance,
+    plan: Plan,
+    path: str | os.PathLike[str],
+    *,
+    title: str | None = None,
+    dpi: int = 120,
+) -> Path:
+    """Draw one plan into a PNG at ``path`` (folders created); returns the path."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    fig = Figure(figsize=(6.4, 6.4))
+    plot_plan(instance, plan, fig.add_subplot(), title=title)
+    fig.tight_layout()
+    fig.savefig(p, dpi=dpi)
+    return p

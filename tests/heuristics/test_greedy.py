@@ -1,0 +1,52 @@
+"""Greedy set cover over the exact candidates: valid, never below the optimum, within ln n + 1."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from disk_cover import Instance, Status, verify
+from disk_cover.generate import paper_setting
+from heuristics.greedy import greedy_plan
+
+
+def test_three_far_clusters_take_three_sps() -> None:
+    rng = np.random.default_rng(0)
+    centres = np.array([[300.0, 300.0], [1700.0, 300.0], [1000.0, 1700.0]])
+    users = np.vstack([c + rng.uniform(-150, 150, (8, 2)) for c in centres])
+    inst = Instance(users=users, radius=400.0, region=np.array([0, 0, 2000, 2000], dtype=float))
+    plan = greedy_plan(inst)
+    assert plan.n_stops == 3 and plan.status is Status.FEASIBLE
+    assert plan.length == pytest.approx(plan.initial_length)
+
+
+def test_d2d_units_one_covered_member_per_pair() -> None:
+    # Each pair has one member near (0, 0) and one far away: one SP serves all in d2d mode.
+    users = np.array(
+        [[10.0, 0.0], [1500.0, 0.0], [0.0, 10.0], [0.0, 1500.0], [5.0, 5.0], [1500.0, 1500.0]]
+    )
+    inst = Instance(
+        users=users,
+        radius=400.0,
+        region=np.array([0, 0, 2000, 2000], dtype=float),
+        pairs=np.array([[0, 1], [2, 3], [4, 5]]),
+    )
+    assert greedy_plan(inst, d2d=True).n_stops == 1
+    assert greedy_plan(inst, d2d=False).n_stops == 4
+
+
+@pytest.mark.parametrize("d2d", [False, True])
+def test_never_below_the_milp_optimum_and_within_the_guarantee(d2d: bool) -> None:
+    milp = pytest.importorskip("disk_cover.milp")
+    for seed in range(4):
+        inst = paper_setting(seed=seed, n_pairs=12)
+        plan = greedy_plan(inst, d2d=d2d)
+        assert verify(inst, plan.stops, d2d=d2d).all_served
+        exact = milp.solve_milp(inst, d2d=d2d, time_limit=60.0)
+        assert exact.objective is not None and exact.bound is not None
+        assert plan.n_stops >= exact.bound  # the objective itself when OPTIMAL
+        # greedy <= H(Delta) OPT <= H(Delta) objective
+        assert plan.n_stops <= plan.params["guarantee_H_delta"] * exact.objective + 1e-9
+        assert plan.params["guarantee_H_delta"] <= math.log(inst.n) + 1

@@ -1,0 +1,303 @@
+"""The paper's K-means trajectory planning: each strategy in isolation, then whole plans."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from disk_cover import Instance, ParameterError, Status, verify
+from disk_cover.generate import paper_setting
+from disk_cover.path import path_length
+from heuristics.kmeans import (
+    add_stop_points,
+    d_gamma,
+    initial_centres,
+    kmeans_plan,
+    kmeans_sweep,
+    new_stop_for,
+)
+from heuristics.plan import Strategy
+from heuristics.strip import strip_plan
+
+R = 400.0
+A = np.array([0.0, 0.0])
+B = np.array([1000.0, 0.0])
+
+
+# ------------------------------------------------------------- new_stop_for
+def test_strategy_2_user_within_r_of_ab_gets_the_foot_e() -> None:
+    point, how = new_stop_for([500.0, 300.0], A, B, R, is_last=False)
+    assert how is Strategy.E
+    assert point.tolist() == [500.0, 0.0]
+
+
+def test_strategy_2_on_the_last_segment_still_gets_e() -> None:
+    point, how = new_stop_for([700.0, -399.0], A, B, R, is_last=True)
+    assert how is Strategy.E and point.tolist() == [700.0, 0.0]
+
+
+def test_strategy_3_picks_d_when_its_detour_is_shorter() -> None:
+    user = np.array([500.0, 600.0])
+    point, how = new_stop_for(user, A, B, R, is_last=False)
+    c = user + R * (B - user) / np.linalg.norm(B - user)
+    d = np.array([500.0, 200.0])
+    detour = lambda x: np.linalg.norm(x - A) + np.linalg.norm(B - x)  # noqa: E731
+    assert detour(d) < detour(c)
+    assert how is Strategy.D
+    assert point == pytest.approx(d)
+    assert np.linalg.norm(point - user) == pytest.approx(R)
+
+
+def test_strategy_3_picks_c_when_its_detour_is_shorter() -> None:
+    user = np.array([1300.0, 500.0])  # the perpendicular's foot (1300, 0) lies beyond B
+    point, how = new_stop_for(user, A, B, R, is_last=False)
+    c = user + R * (B - user) / np.linalg.norm(B - user)
+    d = np.array([1300.0, 100.0])
+    detour = lambda x: np.linalg.norm(x - A) + np.linalg.norm(B - x)  # noqa: E731
+    assert detour(c) < detour(d)
+    assert how is Strategy.C
+    assert point == pytest.approx(c)
+    assert np.linalg.norm(point - user) == pytest.approx(R)
+
+
+def test_strategy_3_last_sp_gets_f_on_the_line_to_b() -> None:
+    user = np.array([500.0, 600.0])  # D would win here if B were not the last SP
+    point, how = new_stop_for(user, A, B, R, is_last=True)
+    assert how is Strategy.F
+    assert point == pytest.approx(user + R * (B - user) / np.linalg.norm(B - user))
+    assert np.linalg.norm(point - user) == pytest.approx(R)
+
+
+# ---------------------------------------------------------- add_stop_points
+def _instance(users: list[list[float]], pairs: list[list[int]] | None = None) -> Instance:
+    return Instance(
+        users=np.array(users),
+        radius=R,
+        region=np.array([-2000, -2000, 3000, 3000], dtype=float),
+        pairs=np.array(pairs or [], dtype=np.int64).reshape(-1, 2),
+    )
+
+
+STOPS = np.array([[100.0, 0.0], [1000.0, 0.0]])  # A and B (the last SP); the origin is (0, 0)
+STOPS3 = np.array([[100.0, 0.0], [1000.0, 0.0], [1900.0, 0.0]])  # A, B and a last SP after B
+AT_STOPS3 = [[100.0, 10.0], [1000.0, 10.0], [1900.0, 10.0]]  # users that the SPs cover
+
+
+def test_step4_e_keeps_the_trajectory_length() -> None:
+    inst = _instance([[100.0, 10.0], [1000.0, 10.0], [550.0, 300.0]])
+    added, traj = add_stop_points(inst, STOPS, [0, 1], d2d=False)
+    assert [a.strategy for a in added] == [Strategy.E]
+    assert added[0].point.tolist() == [550.0, 0.0] and added[0].user == 2
+    assert traj == [0, 2, 1]
+    everything = np.vstack([STOPS, added[0].point])
+    assert path_length(inst.origin, everything[traj]) == pytest.approx(
+        path_length(inst.origin, STOPS)
+    )
+    assert verify(inst, everything).all_served
+
+
+def test_step4_farther_user_gets_d_at_distance_r() -> None:
+    inst = _instance([*AT_STOPS3, [550.0, 700.0]])
+    added, traj = add_stop_points(inst, STOPS3, [0, 1, 2], d2d=False)
+    assert [a.strategy for a in added] == [Strategy.D]
+    assert added[0].point == pytest.approx([550.0, 300.0])
+    assert np.linalg.norm(added[0].point - inst.users[3]) == pytest.approx(R)
+    assert traj == [0, 3, 1, 2]  # the detour A -> D -> B
+
+
+def test_step4_user_past_the_last_sp_gets_f_after_b() -> None:
+    inst = _instance([[100.0, 10.0], [1000.0, 10.0], [1600.0, 500.0]])
+    added, traj = add_stop_points(inst, STOPS, [0, 1], d2d=False)
+    assert [a.strategy for a in added] == [Strategy.F]
+    u = inst.users[2]
+    assert added[0].point == pytest.approx(u + R * (STOPS[1] - u) / np.linalg.norm(STOPS[1] - u))
+    assert traj == [0, 1, 2]  # F appended after B
+
+
+def test_step4_covered_partner_means_no_new_sp_in_d2d_mode() -> None:
+    # user 2 (uncovered) is paired with user 0 (covered): strategy 1
+    inst = _instance([[100.0, 10.0], [1000.0, 10.0], [550.0, 300.0]], pairs=[[0, 2]])
+    added, traj = add_stop_points(inst, STOPS, [0, 1], d2d=True)
+    assert added == [] and traj == [0, 1]
+    added_strict, _ = add_stop_points(inst, STOPS, [0, 1], d2d=False)
+    assert len(added_strict) == 1
+
+
+def test_step4_a_new_sp_that_covers_others_adds_nothing_for_them() -> None:
+    inst = _instance(
+        [[100.0, 10.0], [1000.0, 10.0], [550.0, 300.0], [560.0, 320.0], [540.0, -390.0]]
+    )
+    added, _ = add_stop_points(inst, STOPS, [0, 1], d2d=False)
+    assert len(added) == 1  # E = (550, 0) covers all three
+    assert verify(inst, np.vstack([STOPS, added[0].point])).all_served
+
+
+def test_step4_handles_the_user_nearest_the_trajectory_first() -> None:
+    inst = _instance([[100.0, 10.0], [1000.0, 10.0], [550.0, 1200.0], [550.0, 300.0]])
+    added, _ = add_stop_points(inst, STOPS, [0, 1], d2d=False)
+    assert [a.user for a in added] == [3, 2]
+    by_index, _ = add_stop_points(inst, STOPS, [0, 1], d2d=False, user_order="index")
+    assert [a.user for a in by_index] == [2, 3]
+
+
+def test_step4_current_segments_follow_the_updated_trajectory() -> None:
+    # User 3 (handled first, by index) gets D = (550, 300); user 4 is 380 m from the new
+    # segment A -> D but more than R from A, D and the initial segment AB.
+    mid, normal = np.array([325.0, 150.0]), np.array([-300.0, 450.0]) / np.hypot(300.0, 450.0)
+    inst = _instance([*AT_STOPS3, [550.0, 700.0], (mid + 380.0 * normal).tolist()])
+    kw = {"d2d": False, "user_order": "index"}
+    initial, _ = add_stop_points(inst, STOPS3, [0, 1, 2], segments="initial", **kw)  # type: ignore[arg-type]
+    current, _ = add_stop_points(inst, STOPS3, [0, 1, 2], segments="current", **kw)  # type: ignore[arg-type]
+    assert initial[0].strategy is Strategy.D and initial[0].point == pytest.approx([550.0, 300.0])
+    assert initial[1].strategy in (Strategy.C, Strategy.D)
+    assert [a.strategy for a in current] == [Strategy.D, Strategy.E]
+    assert current[1].point == pytest.approx(mid)
+
+
+def test_step4_uses_each_users_own_radius() -> None:
+    users = np.array([*AT_STOPS3, [550.0, 300.0]])
+    inst = Instance(
+        users=users,
+        user_radii=np.array([400.0, 400.0, 400.0, 250.0]),
+        region=np.array([0, 0, 2000, 2000], dtype=float),
+    )
+    added, _ = add_stop_points(inst, STOPS3, [0, 1, 2], d2d=False)
+    assert added[0].strategy is Strategy.D
+    assert added[0].point == pytest.approx([550.0, 50.0])
+
+
+# ------------------------------------------------------------ initial centres
+def test_initial_centres_meet_d_gamma_when_they_can() -> None:
+    inst = paper_setting(seed=3)
+    for k in (3, 4, 5):
+        dg = d_gamma(inst.area, k)
+        centres, met = initial_centres(inst.users, k, dg, seed=7)
+        gaps = np.linalg.norm(centres[:, None] - centres[None], axis=2)[np.triu_indices(k, 1)]
+        assert gaps.min() >= met - 1e-9 and met <= dg
+    assert d_gamma(4e6, 4) == pytest.approx(1000.0)
+
+
+def test_initial_centres_relax_d_gamma_when_the_rule_cannot_be_met() -> None:
+    users = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 10.0]])
+    centres, met = initial_centres(users, 4, 1000.0, seed=0)
+    assert met < 1000.0 and len({tuple(c) for c in centres}) == 4
+
+
+# ----------------------------------------------------------------- plans
+def test_same_seed_same_plan_and_params_recorded() -> None:
+    inst = paper_setting(seed=1)
+    p1, p2 = kmeans_plan(inst, k=4, seed=5), kmeans_plan(inst, k=4, seed=5)
+    assert np.array_equal(p1.stops, p2.stops)
+    assert p1.params["K"] == 4 and p1.params["d_gamma"] == pytest.approx(1000.0)
+
+
+@pytest.mark.parametrize("d2d", [True, False])
+def test_every_plan_passes_verify_in_its_mode(d2d: bool) -> None:
+    for seed in range(6):
+        for distribution in ("hppp", "clustered"):
+            inst = paper_setting(seed=seed, distribution=distribution)
+            plan = kmeans_plan(inst, d2d=d2d, seed=seed)
+            assert plan.status is Status.FEASIBLE
+            assert verify(inst, plan.stops, d2d=d2d).all_served
+            for p in plan.sweep:
+                assert verify(inst, p.stops, d2d=d2d).all_served
+                assert p.n_stops == p.initial_stops.shape[0] + len(p.added)
+
+
+def test_sweep_starts_at_3_stops_at_full_initial_coverage_and_returns_the_best() -> None:
+    inst = paper_setting(seed=2)
+    plan = kmeans_plan(inst)
+    ks = [p.params["K"] for p in plan.sweep]
+    assert ks == list(range(3, 3 + len(ks)))
+    assert plan.sweep[-1].initial_coverage.all_served
+    assert not any(p.initial_coverage.all_served for p in plan.sweep[:-1])
+    best = min(plan.sweep, key=lambda p: (p.n_stops, p.length))
+    assert (plan.n_stops, plan.length) == (best.n_stops, best.length)
+    capped = kmeans_sweep(inst, k_max=3)
+    assert len(capped) == 1
+
+
+def test_final_path_insert_keeps_l_i_when_only_e_is_added() -> None:
+    for seed in range(10):
+        inst = paper_setting(seed=seed)
+        plan = kmeans_plan(inst, k=4, seed=seed, final_path="insert")
+        if plan.added and all(a.strategy is Strategy.E for a in plan.added):
+            assert plan.L_f == pytest.approx(plan.L_i)
+        assert plan.L_f >= plan.L_i - 1e-6  # inserting never shortens the trajectory
+
+
+@given(
+    st.lists(st.tuples(st.floats(0, 2000), st.floats(0, 2000)), min_size=3, max_size=30),
+    st.integers(1, 6),
+    st.booleans(),
+)
+@settings(max_examples=40, deadline=None)
+def test_any_instance_any_k_serves_everyone(
+    points: list[tuple[float, float]], k: int, d2d: bool
+) -> None:
+    users = np.array(points)
+    pairs = [[i, i + 1] for i in range(0, len(points) - 1, 2)]
+    inst = Instance(
+        users=users,
+        radius=300.0,
+        region=np.array([0, 0, 2000, 2000], dtype=float),
+        pairs=np.array(pairs, dtype=np.int64).reshape(-1, 2),
+    )
+    if k > len(np.unique(users, axis=0)):
+        with pytest.raises(ParameterError):
+            kmeans_plan(inst, k=k, d2d=d2d)
+        return
+    plan = kmeans_plan(inst, k=k, d2d=d2d)
+    assert plan.all_served and verify(inst, plan.stops, d2d=d2d).all_served
+    for a in plan.added:  # every added SP covers the user it was placed for
+        assert np.linalg.norm(a.point - inst.users[a.user]) <= 300.0 + 1e-6
+
+
+def test_ten_thousand_users() -> None:
+    rng = np.random.default_rng(0)
+    inst = Instance(
+        users=rng.uniform(0, 2000, (10_000, 2)),
+        radius=R,
+        region=np.array([0, 0, 2000, 2000], dtype=float),
+    )
+    plan = kmeans_plan(inst, k=12, d2d=False)
+    assert plan.all_served
+
+
+def test_kmeans_beats_strip_on_average_on_the_paper_setting() -> None:
+    """The paper (section 4.2): fewer SPs and a shorter trajectory than the strip baseline."""
+    km, sb = [], []
+    for seed in range(10):
+        inst = paper_setting(seed=seed)
+        k, s = kmeans_plan(inst, seed=seed), strip_plan(inst)
+        km.append((k.n_stops, k.length))
+        sb.append((s.n_stops, s.length))
+    km_mean, sb_mean = np.mean(km, axis=0), np.mean(sb, axis=0)
+    assert km_mean[0] < sb_mean[0]
+    assert km_mean[1] < sb_mean[1]
+
+
+def test_bad_parameters() -> None:
+    inst = paper_setting(seed=0)
+    with pytest.raises(ParameterError, match="'k'"):
+        kmeans_plan(inst, k=0)
+    with pytest.raises(ParameterError, match="segments"):
+        kmeans_plan(inst, segments="all")  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="k_max"):
+        kmeans_plan(inst, k_max=0)
+    with pytest.raises(ParameterError, match="'k'"):
+        kmeans_plan(inst, k=1000)
+
+
+@pytest.mark.parametrize("d2d", [True, False])
+def test_never_fewer_sps_than_the_milp_bound_in_the_same_mode(d2d: bool) -> None:
+    milp = pytest.importorskip("disk_cover.milp")
+    for seed in range(4):
+        for distribution in ("hppp", "clustered"):
+            inst = paper_setting(seed=seed, distribution=distribution, n_pairs=15)
+            plan = kmeans_plan(inst, d2d=d2d, seed=seed)
+            exact = milp.solve_milp(inst, d2d=d2d, time_limit=60.0)
+            assert exact.bound is not None and exact.bound_scope == "P1"
+            assert plan.n_stops >= exact.bound
