@@ -149,7 +149,7 @@ def plot_plan(
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(plan_title(plan) if title is None else title, fontsize=9)
-    ax.legend(loc="upper right", fontsize=6, framealpha=0.85)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=3, fontsize=7, frameon=False)
     return ax
 
 
@@ -167,5 +167,5 @@ def save_plan_figure(
     fig = Figure(figsize=(6.4, 6.4))
     plot_plan(instance, plan, fig.add_subplot(), title=title)
     fig.tight_layout()
-    fig.savefig(p, dpi=dpi)
+    fig.savefig(p, dpi=dpi, bbox_inches="tight")
     return p
