@@ -63,8 +63,7 @@ def greedy_plan(instance: Instance, *, d2d: bool = False) -> Plan:
         newly = col[unserved[col]]
         unserved[newly] = False
         chosen.append(j)
-        hit = np.concatenate([rows.indices[rows.indptr[u] : rows.indptr[u + 1]] for u in newly])
-        gains -= np.bincount(hit, minlength=gains.size)
+        gains -= np.bincount(rows[newly].indices, minlength=gains.size)
     stops = points[np.array(chosen, dtype=np.int64)] if chosen else np.zeros((0, 2))
     order = plan_path(instance.origin, stops, method="nearest").order
     harmonic = float(np.sum(1.0 / np.arange(1, delta + 1))) if delta else 0.0

@@ -513,14 +513,16 @@ def kmeans_plan(
 
     Returns a :class:`~heuristics.plan.Plan` whose coverage comes from ``verify``; its
     ``params`` hold K, d_gamma (eq. 9), the d_gamma met, the initial centres and the
-    choices.
+    choices; after a sweep its ``runtime`` is the whole sweep's.
 
     Notes
     -----
     A heuristic: no bound on the SP count (``plan.bound`` is None). Step 4 serves every
     user it handles, so the plan serves everyone; ``verify`` checks it. Cost per K: one
-    K-means (O(n K) per iteration) and O(n s) per added SP; about a second at 10^4 users
-    for the whole sweep on the paper's setting.
+    K-means (O(n K) per iteration) and O(n s) per added SP (s segments). Measured at 10^4
+    uniform users in the paper's square (2 cores): K = 3 adds about 2 800 SPs in 2.3 s
+    (each C or D disk holds its user on its far edge and mostly overlaps what is already
+    covered), the whole sweep ends at K = 14 in about 6 s.
 
     Examples
     --------

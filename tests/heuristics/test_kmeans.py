@@ -156,6 +156,17 @@ def test_step4_current_segments_follow_the_updated_trajectory() -> None:
     assert current[1].point == pytest.approx(mid)
 
 
+def test_step4_origin_leg_is_a_segment_unless_told_otherwise() -> None:
+    stops = np.array([[1000.0, 0.0], [1900.0, 0.0], [1900.0, 900.0]])
+    inst = _instance([[1000.0, 10.0], [1900.0, 10.0], [1900.0, 890.0], [500.0, 300.0]])
+    with_leg, traj = add_stop_points(inst, stops, [0, 1, 2], d2d=False)
+    assert with_leg[0].strategy is Strategy.E and with_leg[0].point.tolist() == [500.0, 0.0]
+    assert with_leg[0].a.tolist() == [0.0, 0.0] and traj == [3, 0, 1, 2]
+    without, _ = add_stop_points(inst, stops, [0, 1, 2], d2d=False, origin_leg=False)
+    assert without[0].strategy in (Strategy.C, Strategy.D)
+    assert without[0].a.tolist() == [1000.0, 0.0]
+
+
 def test_step4_uses_each_users_own_radius() -> None:
     users = np.array([*AT_STOPS3, [550.0, 300.0]])
     inst = Instance(
