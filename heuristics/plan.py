@@ -41,9 +41,9 @@ class Strategy(enum.Enum):
     E  strategy 2: the user is within R of segment AB; the new SP is the foot E of the
        perpendicular from the user on AB, the trajectory is unchanged.
     C  strategy 3: the point at distance R from the user on the line from the user to B,
-       kept when AC + CB <= AD + DB is not true for D (the shorter detour).
+       kept when AC + CB < AD + DB (the shorter detour).
     D  strategy 3: the point at distance R from the user on the perpendicular from the
-       user to AB.
+       user to AB, kept when AD + DB <= AC + CB.
     F  strategy 3 when B is the last SP: the point at distance R from the user on the line
        from the user to B, appended after B (no comparison).
     (Strategy 1, a user served by its covered D2D partner, adds no SP; it shows in

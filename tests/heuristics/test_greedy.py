@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from disk_cover import Instance, Status, verify
 from disk_cover.generate import paper_setting
@@ -50,3 +52,23 @@ def test_never_below_the_milp_optimum_and_within_the_guarantee(d2d: bool) -> Non
         # greedy <= H(Delta) OPT <= H(Delta) objective
         assert plan.n_stops <= plan.params["guarantee_H_delta"] * exact.objective + 1e-9
         assert plan.params["guarantee_H_delta"] <= math.log(inst.n) + 1
+
+
+@given(
+    st.lists(st.tuples(st.floats(0, 2000), st.floats(0, 2000)), min_size=1, max_size=25),
+    st.booleans(),
+)
+@settings(max_examples=40, deadline=None)
+def test_any_instance_is_served(points: list[tuple[float, float]], d2d: bool) -> None:
+    pairs = np.array([[i, i + 1] for i in range(0, len(points) - 1, 2)], dtype=np.int64).reshape(
+        -1, 2
+    )
+    inst = Instance(
+        users=np.array(points),
+        radius=300.0,
+        region=np.array([0.0, 0.0, 2000.0, 2000.0]),
+        pairs=pairs,
+    )
+    plan = greedy_plan(inst, d2d=d2d)
+    assert plan.status is Status.FEASIBLE and verify(inst, plan.stops, d2d=d2d).all_served
+    assert plan.n_stops <= (len(points) + 1) // 2 if d2d else plan.n_stops <= len(points)

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from disk_cover import Instance, ParameterError, verify
 from disk_cover.generate import paper_setting
@@ -67,3 +69,19 @@ def test_bad_width(width: float) -> None:
     inst = Instance(users=np.array([[0.0, 0.0]]), radius=400.0)
     with pytest.raises(ParameterError, match="width"):
         strip_plan(inst, width=width)
+
+
+@given(
+    st.lists(st.tuples(st.floats(0, 3000), st.floats(0, 1000)), min_size=1, max_size=40),
+    st.floats(50.0, 600.0),
+    st.floats(0.05, 1.95),
+)
+@settings(max_examples=60, deadline=None)
+def test_any_users_any_width_are_covered(
+    points: list[tuple[float, float]], radius: float, ratio: float
+) -> None:
+    inst = Instance(
+        users=np.array(points), radius=radius, region=np.array([0.0, 0.0, 3000.0, 1000.0])
+    )
+    plan = strip_plan(inst, width=ratio * radius)
+    assert plan.all_served and verify(inst, plan.stops).all_served
