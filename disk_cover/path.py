@@ -7,14 +7,14 @@ nearest  the paper's minimum path selection strategy: from the origin, always fl
 ortools  OR-Tools routing, one vehicle with a fixed start at the origin and a free end (a
          dummy end node at zero cost from every stop), guided local search from the
          nearest path until the time limit (default :func:`default_time_limit`: 0.2 s +
-         20 ms per stop, at most 30 s). Never longer than ``nearest``. No bound.
+         40 ms per stop, at most 30 s). Never longer than ``nearest``. No bound.
          See :mod:`disk_cover.tsp_ortools`.
 exact    a proven optimal path: a MILP on HiGHS (edge variables of the complete graph,
          degree constraints, subtour elimination constraints added as they are
-         violated), seeded with an OR-Tools path; the open path is the tour through a
-         dummy node fixed next to the origin at zero cost to every stop. Status OPTIMAL
-         only when proven; TIME_LIMIT (default limit 300 s) with the best path and the
-         best bound otherwise. See :mod:`disk_cover.tsp_exact`.
+         violated), seeded with an OR-Tools path (0.2 s + 10 ms per stop); the open path
+         is the tour through a dummy node fixed next to the origin at zero cost to every
+         stop. Status OPTIMAL only when proven; TIME_LIMIT (default limit 300 s) with the
+         best path and the best bound otherwise. See :mod:`disk_cover.tsp_exact`.
 
 ``closed=True`` asks for a tour back to the origin instead.
 
@@ -141,7 +141,7 @@ def plan_path(
     stops: (m, 2) stop points w_U[m]; duplicates and stops at the origin are legal.
     method: "ortools" (default), "exact" or "nearest" (see the module docstring).
     closed: return to the origin (a tour) instead of ending at the last stop.
-    time_limit: seconds; None gives the method's default (ortools: 0.2 s + 20 ms per
+    time_limit: seconds; None gives the method's default (ortools: 0.2 s + 40 ms per
         stop, at most 30 s; exact: 300 s; nearest: ignored).
 
     Returns a :class:`PathResult`; no stops give order [] and length 0.
@@ -170,7 +170,7 @@ def plan_path(
     elif method == "exact" and not trivial:
         dist = cdist(np.vstack([o, s]), np.vstack([o, s]))
         limit = time_limit if time_limit is not None else EXACT_TIME_LIMIT
-        seed_limit = min(default_time_limit(m), 0.1 * limit)
+        seed_limit = min(0.2 + 0.01 * m, 0.1 * limit)  # a quick incumbent for the MILP
         seed = solve_ortools(dist, closed=closed, time_limit=seed_limit, seed_order=order)
         remaining = max(limit - (time.perf_counter() - t0), 1e-3)
         exact = solve_exact(dist, closed=closed, time_limit=remaining, seed_order=seed)

@@ -47,7 +47,8 @@ from disk_cover.status import Status
 __all__ = ["ExactTour", "solve_exact"]
 
 _GAP = 1e-9
-_CUT_EPS = 1e-6  # an SEC is violated when the cut weight is below 2 - _CUT_EPS
+_CUT_EPS = 1e-4  # an SEC is violated when the cut weight is below 2 - _CUT_EPS
+_TAIL = 10  # leave the LP phase after this many rounds without bound progress
 _FLOW_SCALE = 1_000_000  # maximum_flow wants integer capacities
 
 
@@ -107,6 +108,7 @@ class _Model:
         self.h = h
         self.cuts = 0
         self.integer = False
+        self.pool: set[bytes] = set()
 
     def fix(self, i: int, j: int) -> None:
         """x_{ij} = 1."""
@@ -121,8 +123,10 @@ class _Model:
                 mask = np.ones(self.v, dtype=bool)
                 mask[s] = False
                 s = np.nonzero(mask)[0]
-            if s.size < 2:
+            key = np.sort(s).tobytes()
+            if s.size < 2 or key in self.pool:
                 continue
+            self.pool.add(key)
             a, b = np.triu_indices(s.size, k=1)
             e = self.edge[s[a], s[b]]
             starts.append(nnz)
@@ -173,11 +177,14 @@ def _components(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
 def _min_cut_sets(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
                   x: NDArray[np.float64]) -> list[NDArray[np.int64]]:
     """Node sets S (containing node 0) whose cut weight x(delta(S)) < 2 - eps, from the
-    maximum flows 0 -> t for every t (the global minimum cut separates 0 from some t)."""
+    maximum flows 0 -> t for every t (the global minimum cut separates 0 from some t).
+    The flows run on integer capacities (x scaled by 10^6); each cut they find is
+    re-measured on the float x and kept only if it is violated there."""
     on = x > 1e-9
-    cap = np.rint(x[on] * _FLOW_SCALE).astype(np.int32)
-    r = np.concatenate([iu[on], ju[on]])
-    c = np.concatenate([ju[on], iu[on]])
+    ia, ja, xa = iu[on], ju[on], x[on]
+    cap = np.rint(xa * _FLOW_SCALE).astype(np.int32)
+    r = np.concatenate([ia, ja])
+    c = np.concatenate([ja, ia])
     g = csr_matrix((np.concatenate([cap, cap]), (r, c)), shape=(v, v))
     g.sum_duplicates()
     limit = (2.0 - _CUT_EPS) * _FLOW_SCALE
@@ -193,11 +200,12 @@ def _min_cut_sets(v: int, iu: NDArray[np.int64], ju: NDArray[np.int64],
         resid = g - res.flow
         resid.data[resid.data < 0] = 0
         resid.eliminate_zeros()
-        # the source side: nodes reachable from 0 in the residual graph
-        side = _reachable(resid, 0)
+        side = _reachable(resid, 0)  # the source side: reachable from 0 in the residual
         key = side.tobytes()
-        if key not in seen:
-            seen.add(key)
+        if key in seen:
+            continue
+        seen.add(key)
+        if xa[side[ia] != side[ja]].sum() < 2.0 - _CUT_EPS:
             found.append(np.nonzero(side)[0].astype(np.int64))
             cut_side |= ~side
     return found
@@ -283,12 +291,15 @@ def solve_exact(
         b = min(max(bound, 0.0), best_cost)
         return ExactTour(best, best_cost, b, status, milp_solves, lp_solves, model.cuts)
 
-    # 1. LP phase: exact SEC separation on the relaxation
-    while remaining() > 0:
+    # 1. LP phase: exact SEC separation on the relaxation (until no violated SEC is left,
+    #    or the bound stalls for _TAIL rounds: then the MILP phase takes over)
+    stalled = 0
+    while remaining() > 0 and stalled < _TAIL:
         state, x, lb = model.solve(remaining())
         lp_solves += 1
         if state != "optimal" or x is None:
             break
+        stalled = stalled + 1 if lb <= bound + 1e-9 * max(abs(bound), 1.0) else 0
         bound = max(bound, lb)
         k, labels = _components(v, iu, ju, x, 1e-9)
         if k > 1:
@@ -296,9 +307,10 @@ def solve_exact(
             model.add_sec(sets if k > 2 else sets[:1])
             continue
         sets = _min_cut_sets(v, iu, ju, x)
-        if not sets:
-            break
+        before = model.cuts
         model.add_sec(sets)
+        if model.cuts == before:
+            break
     if remaining() <= 0:
         return result(Status.TIME_LIMIT)
 

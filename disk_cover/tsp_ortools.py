@@ -8,8 +8,11 @@ Float distances are scaled to integers so that the longest arc is ``_MAX_ARC`` u
 (~1e9): the rounding of one arc is at most 0.5 unit, 5e-10 of the longest arc, so the
 order found is not hurt by rounding; the caller recomputes the length from the floats.
 
-The search is OR-Tools' first solution (PATH_CHEAPEST_ARC) followed by guided local
-search until the time limit; it is a heuristic (no bound).
+The search is OR-Tools' first solution (PATH_CHEAPEST_ARC, or a given seed order)
+followed by guided local search until the time limit; it is a heuristic (no bound). The
+GLS penalty coefficient lambda is 0.5 instead of OR-Tools' 0.1: over the committed TSPLIB
+instances at 3 s it gave a mean gap of about 0.6 % against about 1.3 % (a small, noisy
+tuning run on a loaded 2-core machine; see ``bench/path_quality.py`` for the measurement).
 """
 
 from __future__ import annotations
@@ -21,12 +24,13 @@ __all__ = ["solve_ortools", "default_time_limit", "_MAX_ARC"]
 
 _MAX_ARC = 1_000_000_000
 """Integer length of the longest arc after scaling (int64 routes of 10^9 arcs fit)."""
+_GLS_LAMBDA = 0.5
 
 
 def default_time_limit(m: int) -> float:
-    """Default OR-Tools time limit in seconds for ``m`` stops: 0.2 s + 20 ms per stop,
-    at most 30 s (1.2 s at 50 stops, 2.2 s at 100, 4.2 s at 200)."""
-    return min(30.0, 0.2 + 0.02 * m)
+    """Default OR-Tools time limit in seconds for ``m`` stops: 0.2 s + 40 ms per stop,
+    at most 30 s (0.6 s at 10 stops, 2.2 s at 50, 4.2 s at 100, 8.2 s at 200)."""
+    return min(30.0, 0.2 + 0.04 * m)
 
 
 def _scaled(dist: NDArray[np.float64]) -> NDArray[np.int64]:
@@ -74,6 +78,7 @@ def solve_ortools(
     params.local_search_metaheuristic = (
         routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
     )
+    params.guided_local_search_lambda_coefficient = _GLS_LAMBDA
     params.time_limit.FromMilliseconds(max(1, int(round(time_limit * 1000))))
     if seed_order is not None:
         routing.CloseModelWithParameters(params)
