@@ -18,10 +18,9 @@ R = 400 m, origin (0, 0), 20 D2D pairs at 10-50 m); the seeds shown are found by
 deterministic search (the first seed giving each case) and named in the titles and the
 table. K-means runs in the paper's d2d mode; the strip baseline covers strictly.
 
-The paper's numbers (Wang et al., "Trajectory Planning Based on K-Means in UAV-Assisted
-Networks with Underlaid D2D Communications", section 4.2, Figs. 5 and 7): the strip
-baseline L = 8000 m; K-means with K = 5, L_i = L_f = 3822.9 m, on their (unpublished)
-instance.
+The paper's numbers ("Trajectory Planning Based on K-Means in UAV-Assisted Networks with
+Underlaid D2D Communications", section 4.2, Figs. 5 and 7): the strip baseline L = 8000 m;
+K-means with K = 5, L_i = L_f = 3822.9 m, on their (unpublished) instance.
 """
 
 from __future__ import annotations
@@ -312,7 +311,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.seeds != 20:
         cmd += f" --seeds {args.seeds}"
     md = out / "table.md"
-    md.write_text(f"<!-- made by `{cmd}` -->\n\n{text}", encoding="utf-8")
+    cite = (
+        "The paper's numbers: \"Trajectory Planning Based on K-Means in UAV-Assisted Networks "
+        "with Underlaid D2D Communications\", section 4.2, Fig. 5 (strip, L = 8000 m) and Fig. 7 "
+        "(K = 5, L_i = L_f = 3822.9 m), on the paper's own instance, which is not published.\n\n"
+    )
+    md.write_text(f"<!-- made by `{cmd}` -->\n\n{cite}{text}", encoding="utf-8")
     written.append(md)
     sys.stdout.write(text)
     for path in written:
