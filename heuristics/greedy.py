@@ -45,6 +45,14 @@ def greedy_plan(instance: Instance, *, d2d: bool = False) -> Plan:
     Cost: the candidates are O(n^2) in the worst case (pairs of users within r_i + r_j);
     the loop is O(nnz) overall with the gains updated from the newly served rows, so the
     candidate generation dominates. Meant for the small and medium instances.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from disk_cover import Instance
+    >>> users = np.array([[0.0, 0.0], [700.0, 0.0], [2000.0, 2000.0]])
+    >>> greedy_plan(Instance(users=users, radius=400.0)).n_stops
+    2
     """
     t0 = time.perf_counter()
     points = exact_candidates(instance)

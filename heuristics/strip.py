@@ -70,6 +70,15 @@ def strip_plan(
     -----
     O(n) for the rectangle plus O(number of SPs); the coverage of the rectangle follows
     from the spacing (module docstring).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from disk_cover import Instance
+    >>> inst = Instance(users=np.array([[0.0, 0.0], [2000.0, 2000.0]]), radius=400.0)
+    >>> plan = strip_plan(inst)
+    >>> plan.n_stops, plan.params["n_strips"], round(plan.length, 1)
+    (15, 5, 8535.9)
     """
     t0 = time.perf_counter()
     radius = float(instance.radii.min())

@@ -240,19 +240,26 @@ def test_final_path_insert_keeps_l_i_when_only_e_is_added() -> None:
 
 
 @given(
-    st.lists(st.tuples(st.floats(0, 2000), st.floats(0, 2000)), min_size=3, max_size=30),
+    st.lists(
+        st.tuples(st.floats(0, 2000), st.floats(0, 2000), st.floats(100, 500)),
+        min_size=3,
+        max_size=30,
+    ),
     st.integers(1, 6),
+    st.booleans(),
     st.booleans(),
 )
 @settings(max_examples=40, deadline=None)
 def test_any_instance_any_k_serves_everyone(
-    points: list[tuple[float, float]], k: int, d2d: bool
+    points: list[tuple[float, float, float]], k: int, d2d: bool, per_user: bool
 ) -> None:
-    users = np.array(points)
+    users = np.array([p[:2] for p in points])
+    radii = np.array([p[2] for p in points]) if per_user else np.full(len(points), 300.0)
     pairs = [[i, i + 1] for i in range(0, len(points) - 1, 2)]
     inst = Instance(
         users=users,
-        radius=300.0,
+        radius=None if per_user else 300.0,
+        user_radii=radii if per_user else None,
         region=np.array([0, 0, 2000, 2000], dtype=float),
         pairs=np.array(pairs, dtype=np.int64).reshape(-1, 2),
     )
@@ -262,8 +269,8 @@ def test_any_instance_any_k_serves_everyone(
         return
     plan = kmeans_plan(inst, k=k, d2d=d2d)
     assert plan.all_served and verify(inst, plan.stops, d2d=d2d).all_served
-    for a in plan.added:  # every added SP covers the user it was placed for
-        assert np.linalg.norm(a.point - inst.users[a.user]) <= 300.0 + 1e-6
+    for a in plan.added:  # every added SP covers the user it was placed for, with its radius
+        assert np.linalg.norm(a.point - inst.users[a.user]) <= radii[a.user] + 1e-6
 
 
 def test_ten_thousand_users() -> None:
