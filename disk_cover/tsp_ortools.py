@@ -8,8 +8,11 @@ Float distances are scaled to integers so that the longest arc is ``_MAX_ARC`` u
 (~1e9): the rounding of one arc is at most 0.5 unit, 5e-10 of the longest arc, so the
 order found is not hurt by rounding; the caller recomputes the length from the floats.
 
-The search is OR-Tools' first solution (PATH_CHEAPEST_ARC, or a given seed order)
-followed by guided local search until the time limit; it is a heuristic (no bound). The
+The search is two guided local searches of half the time each, one from OR-Tools'
+Christofides first solution and one from a seed order (the nearest-neighbour path by
+default), the shorter of the two kept; it is a heuristic (no bound). On 200 random stops
+a single search from the nearest path stalled at 4 % above the optimum whether given 4 s
+or 8 s, and one from Christofides at 1 to 3 %, hence the two starts. The
 GLS penalty coefficient lambda is 0.5 instead of OR-Tools' 0.1: over the committed TSPLIB
 instances at 3 s it gave a mean gap of about 0.6 % against about 1.3 % (a small, noisy
 tuning run on a loaded 2-core machine; see ``bench/path_quality.py`` for the measurement).
@@ -40,6 +43,25 @@ def _scaled(dist: NDArray[np.float64]) -> NDArray[np.int64]:
     return np.rint(dist * (_MAX_ARC / top)).astype(np.int64)
 
 
+def _nearest_neighbour(dist: NDArray[np.float64]) -> NDArray[np.int64]:
+    """The paper's rule on a matrix: from node 0 always to the nearest unvisited node."""
+    n = dist.shape[0]
+    free = np.ones(n, dtype=bool)
+    free[0] = False
+    here, order = 0, []
+    for _ in range(n - 1):
+        row = np.where(free, dist[here], np.inf)
+        here = int(np.argmin(row))
+        free[here] = False
+        order.append(here - 1)
+    return np.asarray(order, dtype=np.int64)
+
+
+def _cost(dist: NDArray[np.float64], order: NDArray[np.int64], closed: bool) -> float:
+    nodes = np.concatenate([[0], order + 1, [0]] if closed else [[0], order + 1])
+    return float(dist[nodes[:-1], nodes[1:]].sum())
+
+
 def solve_ortools(
     dist: NDArray[np.float64],
     *,
@@ -51,17 +73,36 @@ def solve_ortools(
 
     dist: (N, N) non-negative distances, node 0 the start.
     closed: return to node 0 (a tour) or end anywhere (an open path).
-    time_limit: seconds of guided local search.
-    seed_order: an order (stop indices 0..N-2) to start the search from instead of the
-        cheapest-arc first solution.
-    """
-    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+    time_limit: seconds in all.
+    seed_order: an order (indices 0..N-2) to start one of the two searches from; default
+        the nearest-neighbour order from node 0.
 
-    n = dist.shape[0]
-    m = n - 1
+    Two guided local searches of half the time each, one from OR-Tools' Christofides
+    first solution and one from ``seed_order``; the shorter result wins (GLS stagnates
+    early here, so two starts beat one long run). Never longer than ``seed_order``.
+    """
+    dist = np.asarray(dist, dtype=np.float64)
+    m = dist.shape[0] - 1
     if m <= 1:
         return np.arange(m, dtype=np.int64)
-    arcs = _scaled(np.asarray(dist, dtype=np.float64))
+    seed = _nearest_neighbour(dist) if seed_order is None else np.asarray(seed_order, np.int64)
+    arcs = _scaled(dist)
+    best = seed
+    for start in (None, seed):
+        order = _search(arcs, closed=closed, time_limit=time_limit / 2, seed_order=start)
+        if order is not None and _cost(dist, order, closed) < _cost(dist, best, closed):
+            best = order
+    return best
+
+
+def _search(
+    arcs: NDArray[np.int64], *, closed: bool, time_limit: float,
+    seed_order: NDArray[np.int64] | None,
+) -> NDArray[np.int64] | None:
+    """One OR-Tools routing search on integer arcs; None if it found nothing."""
+    from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+
+    n = arcs.shape[0]
     if closed:
         manager = pywrapcp.RoutingIndexManager(n, 1, 0)
         matrix = arcs
@@ -74,7 +115,7 @@ def solve_ortools(
     routing.SetArcCostEvaluatorOfAllVehicles(transit)
     routing.SetFixedCostOfAllVehicles(0)
     params = pywrapcp.DefaultRoutingSearchParameters()
-    params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
+    params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.CHRISTOFIDES
     params.local_search_metaheuristic = (
         routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
     )
@@ -86,11 +127,10 @@ def solve_ortools(
         solution = routing.SolveFromAssignmentWithParameters(start, params)
     else:
         solution = routing.SolveWithParameters(params)
-    if solution is None:  # cannot happen for a complete graph; keep the identity
-        return np.arange(m, dtype=np.int64)
+    if solution is None:
+        return None
     order = []
-    index = routing.NextVar(routing.Start(0))
-    index = solution.Value(index)
+    index = solution.Value(routing.NextVar(routing.Start(0)))
     while not routing.IsEnd(index):
         order.append(manager.IndexToNode(index) - 1)
         index = solution.Value(routing.NextVar(index))
