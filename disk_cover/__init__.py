@@ -4,15 +4,32 @@ The instance format, the channel model of eq. (4), generators, the independent c
 check ``verify``, the exact MILP ``solve_milp``, lower bounds and trajectories.
 """
 
+from disk_cover.bounds import (
+    LPBound,
+    PackingBound,
+    check_lp_dual,
+    check_packing,
+    lp_bound,
+    packing_bound,
+)
 from disk_cover.channel import coverage_radius
 from disk_cover.errors import DiskCoverError, InstanceError, ParameterError
 from disk_cover.instance import Instance, load_instance, save_instance
+from disk_cover.milp import CoverResult, solve_milp
 from disk_cover.path import PathResult, plan_path
 from disk_cover.refine import RefineResult, refine_path
 from disk_cover.status import Status
 from disk_cover.verify import Coverage, verify
 
 __all__ = [
+    "CoverResult",
+    "LPBound",
+    "PackingBound",
+    "check_lp_dual",
+    "check_packing",
+    "lp_bound",
+    "packing_bound",
+    "solve_milp",
     "Coverage",
     "DiskCoverError",
     "Instance",

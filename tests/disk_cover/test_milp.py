@@ -1,0 +1,198 @@
+"""solve_milp: exact against an independent brute force, backends agree, grid vs exact and
+d2d vs strict on data/, every cover verified, the time limit, bad input."""
+
+from __future__ import annotations
+
+import doctest
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from disk_cover import Instance, ParameterError, Status, load_instance, verify
+from disk_cover import milp as milp_module
+from disk_cover.bounds import lp_bound, packing_bound
+from disk_cover.generate import hppp
+from disk_cover.milp import CoverResult, solve_milp
+
+from ._brute import brute_optimum
+
+DATA = Path(__file__).resolve().parents[2] / "data"
+SMALL = sorted(p for p in DATA.glob("*.json") if load_instance(p).n <= 500) if DATA.is_dir() else []
+
+
+def make(**fields: Any) -> Instance:
+    """An instance from plain lists (the constructor converts them)."""
+    return Instance(**fields)
+
+
+def tiny(seed: int, n: int, *, pairs: bool, varied: bool) -> Instance:
+    """n users in a 1000 m square, radius 300 (or 200..400 each), pairs (0, 1), (2, 3)..."""
+    rng = np.random.default_rng(seed)
+    users = rng.uniform(0, 1000, size=(n, 2))
+    radii = rng.uniform(200, 400, size=n) if varied else None
+    pr = np.arange(2 * (n // 3)).reshape(-1, 2) if pairs else np.zeros((0, 2), dtype=np.int64)
+    return make(users=users, radius=300.0, user_radii=radii, pairs=pr, region=[0, 0, 1000, 1000])
+
+
+def check(res: CoverResult, inst: Instance) -> None:
+    """Everything a result promises about itself."""
+    assert res.stops.shape == (res.objective, 2)
+    assert verify(inst, res.stops, d2d=res.d2d).all_served
+    assert res.bound is not None and res.objective is not None
+    assert res.bound <= res.objective
+    if res.status is Status.OPTIMAL:
+        assert res.bound == res.objective and res.gap == 0.0
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_exact_equals_brute_force(seed: int) -> None:
+    n = 5 + seed % 3
+    inst = tiny(seed, n, pairs=seed % 2 == 0, varied=seed % 3 == 0)
+    for d2d in (False, True):
+        expected, closest = brute_optimum(inst, d2d=d2d)
+        if closest < 1e-4:  # a near-tangent subset: the brute force could go either way
+            pytest.skip("degenerate instance")
+        res = solve_milp(inst, d2d=d2d)
+        check(res, inst)
+        assert res.status is Status.OPTIMAL
+        assert res.objective == expected, (seed, d2d)
+
+
+def test_known_line() -> None:
+    # three users on a line: 0 and 500 fit one disk of radius 400 (centre 250), 2000 does not
+    inst = make(users=[[0.0, 0.0], [500.0, 0.0], [2000.0, 0.0]], radius=400.0)
+    res = solve_milp(inst)
+    assert (res.status, res.objective, res.bound, res.bound_scope) == (Status.OPTIMAL, 2, 2, "P1")
+    assert res.n_user_components == 2
+
+
+def test_d2d_pair_needs_one_member() -> None:
+    # a pair 1000 m apart: one stop at either member serves both in d2d mode
+    inst = make(users=[[0.0, 0.0], [1000.0, 0.0]], radius=100.0, pairs=[[0, 1]])
+    assert solve_milp(inst).objective == 2
+    res = solve_milp(inst, d2d=True)
+    assert res.objective == 1 and res.status is Status.OPTIMAL
+    check(res, inst)
+
+
+def test_doctest() -> None:
+    failures, tried = doctest.testmod(milp_module)
+    assert tried > 0 and failures == 0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_highs_and_cbc_agree(seed: int) -> None:
+    inst = hppp(60 / 4e6, seed=seed, pairs=True)
+    for d2d in (False, True):
+        a = solve_milp(inst, d2d=d2d, backend="highs")
+        b = solve_milp(inst, d2d=d2d, backend="cbc")
+        check(a, inst)
+        check(b, inst)
+        assert a.status is b.status is Status.OPTIMAL
+        assert a.objective == b.objective
+
+
+def test_naive_formulation_same_optimum() -> None:
+    inst = hppp(80 / 4e6, seed=5, pairs=True)
+    fast = solve_milp(inst)
+    naive = solve_milp(inst, row_generation=False, reduce=False)
+    check(naive, inst)
+    assert naive.status is Status.OPTIMAL and naive.objective == fast.objective
+    assert naive.n_candidates == naive.n_candidates_reduced  # nothing removed
+    assert fast.n_candidates_reduced < naive.n_candidates_reduced
+
+
+@pytest.mark.skipif(not SMALL, reason="no data/ instances")
+@pytest.mark.parametrize("path", SMALL, ids=[p.stem for p in SMALL])
+def test_data_grid_and_d2d_orders(path: Path) -> None:
+    inst = load_instance(path)
+    strict = solve_milp(inst, time_limit=60)
+    d2d = solve_milp(inst, d2d=True, time_limit=60)
+    grid = solve_milp(inst, candidates="grid", grid_spacing=100.0, time_limit=10)
+    for res in (strict, d2d, grid):
+        check(res, inst)
+    assert strict.status is Status.OPTIMAL and d2d.status is Status.OPTIMAL
+    assert grid.bound_scope == "grid"
+    assert d2d.objective is not None and strict.objective is not None
+    # a grid cover is a cover: never below the proven optimum of (P1)
+    assert grid.objective is not None and grid.objective >= strict.objective
+    if grid.status is Status.OPTIMAL:
+        assert grid.bound == grid.objective
+    assert d2d.objective <= strict.objective
+    # the bounds without a MILP are below the optimum
+    assert packing_bound(inst).value <= strict.objective
+    assert packing_bound(inst, d2d=True).value <= d2d.objective
+    if inst.n <= 100:
+        assert lp_bound(inst).value <= strict.objective
+
+
+def test_grid_never_below_exact_and_infeasible_grid() -> None:
+    inst = hppp(50 / 4e6, seed=3)
+    exact = solve_milp(inst)
+    for spacing in (50.0, 200.0, 500.0):
+        grid = solve_milp(inst, candidates="grid", grid_spacing=spacing)
+        check(grid, inst)
+        assert grid.status is Status.OPTIMAL and grid.objective is not None
+        assert exact.objective is not None and grid.objective >= exact.objective
+    # a grid of 1500 m leaves users that no grid point reaches
+    far = solve_milp(inst, candidates="grid", grid_spacing=1500.0)
+    assert far.status is Status.INFEASIBLE and far.objective is None
+
+
+def test_time_limit_gives_valid_bound_never_optimal() -> None:
+    inst = hppp(1000 / 4e6, seed=2, pairs=True)
+    full = solve_milp(inst)
+    assert full.status is Status.OPTIMAL and full.objective is not None
+    res = solve_milp(inst, time_limit=0.05)
+    assert res.status is Status.TIME_LIMIT
+    check(res, inst)
+    assert res.bound is not None and res.bound <= full.objective
+    assert res.gap is not None and 0 <= res.gap <= 1
+    res_d2d = solve_milp(inst, d2d=True, time_limit=0.05)
+    assert res_d2d.status is Status.TIME_LIMIT
+    check(res_d2d, inst)
+
+
+def test_time_limit_grid_path() -> None:
+    inst = hppp(1000 / 4e6, seed=9)
+    res = solve_milp(inst, candidates="grid", grid_spacing=40.0, time_limit=0.05)
+    assert res.status is Status.TIME_LIMIT and res.bound_scope == "grid"
+    check(res, inst)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"candidates": "grid", "grid_spacing": 0.0}, "grid_spacing"),
+        ({"candidates": "grid", "grid_spacing": -5.0}, "grid_spacing"),
+        ({"candidates": "grid", "grid_spacing": math.nan}, "grid_spacing"),
+        ({"candidates": "grid", "grid_spacing": 1e-4}, "grid_spacing"),
+        ({"candidates": "grid"}, "grid_spacing"),
+        ({"candidates": "exact", "grid_spacing": 10.0}, "grid_spacing"),
+        ({"candidates": "hexagonal"}, "candidates"),
+        ({"backend": "gurobi"}, "backend"),
+        ({"time_limit": 0}, "time_limit"),
+        ({"time_limit": -1.0}, "time_limit"),
+        ({"time_limit": math.inf}, "time_limit"),
+        ({"time_limit": "10"}, "time_limit"),
+        ({"threads": 0}, "threads"),
+        ({"d2d": "yes"}, "d2d"),
+    ],
+)
+def test_bad_input_names_parameter_and_value(kwargs: dict[str, object], name: str) -> None:
+    inst = hppp(20 / 4e6, seed=1)
+    with pytest.raises(ParameterError) as err:
+        solve_milp(inst, **kwargs)  # type: ignore[arg-type]
+    assert err.value.name == name
+    assert name in str(err.value)
+    if name in kwargs:
+        assert repr(kwargs[name])[:10] in str(err.value)
+
+
+def test_too_fine_grid_reports_estimated_count() -> None:
+    inst = hppp(20 / 4e6, seed=1)
+    with pytest.raises(ParameterError, match=r"about [\d,]+ grid candidates"):
+        solve_milp(inst, candidates="grid", grid_spacing=0.01)
