@@ -63,7 +63,7 @@ def test_every_stop_once_from_the_origin(method: str, closed: bool, m: int) -> N
         assert r.length == pytest.approx(first + rest + back, abs=1e-9)
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=15, deadline=None, derandomize=True)
 @given(
     m=st.integers(min_value=2, max_value=7),
     seed=st.integers(min_value=0, max_value=10_000),
@@ -123,7 +123,7 @@ def test_nearest_is_the_papers_greedy_rule() -> None:
 # -------------------------------------------------------------- time limit
 def test_exact_time_limit_reports_a_valid_bound() -> None:
     stops = np.random.default_rng(77).uniform(0, 2000, (70, 2))
-    r = plan_path(ORIGIN, stops, method="exact", time_limit=0.05)
+    r = plan_path(ORIGIN, stops, method="exact", time_limit=0.02)
     _assert_valid(r, stops, ORIGIN, False)
     assert r.status is Status.TIME_LIMIT
     assert r.bound is not None

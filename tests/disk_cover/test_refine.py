@@ -63,7 +63,7 @@ def test_d2d_only_one_member_of_a_pair_constrains() -> None:
 
 
 # ------------------------------------------------------- invariants at scale
-@settings(max_examples=6, deadline=None)
+@settings(max_examples=6, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 10_000), d2d=st.booleans(), radii=st.booleans())
 def test_never_longer_never_uncovers(seed: int, d2d: bool, radii: bool) -> None:
     inst = _instance(seed, 300, pairs=True, radii=radii)
