@@ -382,6 +382,14 @@ def _build(
     return _Model(points[keep][red.columns], cover, subset[red.rows], points.shape[0], m, users.shape[0])
 
 
+def _dense(bits: NDArray[np.uint64], m: int) -> NDArray[np.bool_]:
+    """Bitsets (k, words) as a (k, m) bool array."""
+    if bits.shape[0] == 0:
+        return np.zeros((0, m), dtype=bool)
+    out = np.unpackbits(bits.view(np.uint8).reshape(bits.shape[0], -1), axis=1, bitorder="little")
+    return out[:, :m].astype(bool)
+
+
 def _swap_repair(
     instance: Instance,
     unit_of: NDArray[np.int64],
@@ -391,11 +399,12 @@ def _swap_repair(
     points: NDArray[np.float64],
 ) -> NDArray[np.float64] | None:
     """Serve every unit of ``subset`` with as many stops as ``stops`` has, by replacing one
-    stop by one of ``points``; None when no single swap does it.
+    or two stops by as many of ``points``; None when no such swap does it.
 
     Row generation adds few units per round, near the edges of the last solution's disks, so
-    the last optimum often stays feasible after one swap: then it is optimal for the grown
-    subset (the last optimum bounds the new one from below), found without a MILP."""
+    the last optimum often stays feasible after a swap: then it is optimal for the grown
+    subset (the last optimum bounds the new one from below), found without a MILP. Loops run
+    over the stops and their pairs (tens to a few hundred), each step vectorised."""
     users = _members(unit_of, subset, n_units)
     local = np.full(n_units, -1, dtype=np.int64)
     local[subset] = np.arange(subset.shape[0])
@@ -403,26 +412,34 @@ def _swap_repair(
     xy = np.asarray(instance.users)[users]
     radii = np.asarray(instance.radii)[users]
     m = subset.shape[0]
-    have = cand.coverage_bitsets(xy, radii, stops, rows, m, tol=DEFAULT_TOL)
-    k = have.shape[0]
-    if k == 0:
+    k = stops.shape[0]
+    if k == 0 or points.shape[0] == 0:
         return None
-    words = have.shape[1]
-    all_rows = np.packbits(np.r_[np.ones(m, dtype=bool), np.zeros(words * 64 - m, dtype=bool)], bitorder="little").view(np.uint64)
-    prefix = np.zeros_like(have)
-    suffix = np.zeros_like(have)
-    for i in range(1, k):  # over the stops (tens), not users
-        prefix[i] = prefix[i - 1] | have[i - 1]
-        suffix[k - 1 - i] = suffix[k - i] | have[k - i]
-    cols = cand.coverage_bitsets(xy, radii, points, rows, m, tol=DEFAULT_TOL)
-    for i in range(k):
-        missing = all_rows & ~(prefix[i] | suffix[i])
-        if not missing.any():
-            return np.delete(stops, i, axis=0)
-        fits = ~np.any(missing[None, :] & ~cols, axis=1)
-        if fits.any():
-            j = int(np.argmax(fits))
-            return np.vstack([np.delete(stops, i, axis=0), points[j : j + 1]])
+    have = _dense(cand.coverage_bitsets(xy, radii, stops, rows, m, tol=DEFAULT_TOL), m)
+    cols = _dense(cand.coverage_bitsets(xy, radii, points, rows, m, tol=DEFAULT_TOL), m)
+    count = have.sum(axis=0)
+    if np.all(count > 0):
+        return stops
+    for a in range(k):  # one swap
+        missing = count - have[a] <= 0
+        fits = np.flatnonzero(np.all(cols[:, missing], axis=1))
+        if fits.size:
+            return np.vstack([np.delete(stops, a, axis=0), points[fits[:1]]])
+    for a in range(k):  # two swaps
+        for b in range(a + 1, k):
+            missing = np.flatnonzero(count - have[a] - have[b] <= 0)
+            sub = cols[:, missing]
+            first = int(np.argmin(sub.sum(axis=0)))
+            c0 = np.flatnonzero(sub[:, first])
+            if c0.size == 0:
+                continue
+            rest = ~sub[c0]  # rows each first pick leaves
+            left = rest.astype(np.float32) @ (~sub).T.astype(np.float32)
+            hit = np.argwhere(left == 0)
+            if hit.size:
+                j1, j2 = c0[hit[0, 0]], hit[0, 1]
+                keep = np.delete(stops, [a, b], axis=0)
+                return np.vstack([keep, points[[j1, j2]]])
     return None
 
 
