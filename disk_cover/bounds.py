@@ -175,12 +175,15 @@ def check_packing(instance: Instance, users: ArrayLike, *, d2d: bool = False) ->
 
 
 # --------------------------------------------------------------------------- LP
-def lp_dual(cover: sp.csc_matrix, *, solver: str = "highs") -> tuple[float, NDArray[np.float64]]:
+def lp_dual(
+    cover: sp.csc_matrix, *, solver: str = "highs", time_limit: float | None = None
+) -> tuple[float, NDArray[np.float64]]:
     """A feasible dual of the set-cover LP min{1x : cover x >= 1, x >= 0}: y >= 0 with
     cover^T y <= 1, scaled down so that it holds exactly in floating point; (sum(y), y).
 
     ``solver``: "highs" (highspy, the dual values of the LP) or "clarabel" (cvxpy's interior
-    point solver on the dual LP max{1y : cover^T y <= 1, y >= 0} directly)."""
+    point solver on the dual LP max{1y : cover^T y <= 1, y >= 0} directly). With a
+    ``time_limit`` (highs) the dual at expiry is used: scaled, it is still a valid bound."""
     m, c = cover.shape
     if m == 0:
         return 0.0, np.zeros(0)
@@ -189,6 +192,8 @@ def lp_dual(cover: sp.csc_matrix, *, solver: str = "highs") -> tuple[float, NDAr
 
         h = highspy.Highs()
         h.setOptionValue("output_flag", False)
+        if time_limit is not None:
+            h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
         lp = highspy.HighsLp()
         lp.num_col_ = c
         lp.num_row_ = m

@@ -64,6 +64,9 @@ MAX_CANDIDATES = 30_000_000
 """Refuse to build more candidate points than this (about 0.5 GB of coordinates, and far
 more for their coverage matrix)."""
 
+MAX_LINKED_PAIRS = 50_000_000
+"""user_components lists at most this many pairs (per-user radii only)."""
+
 _KNN = 24  # neighbours tested for dominance
 
 
@@ -334,6 +337,12 @@ def user_components(instance: Instance, *, d2d: bool = False) -> tuple[int, NDAr
         order = np.argsort(first, kind="stable")
         same = first[order[1:]] == first[order[:-1]]
         edges.append(np.column_stack([order[:-1][same], order[1:][same]]))
+        if not uniform and count_linked_pairs(users, radii) > MAX_LINKED_PAIRS:
+            raise ParameterError(
+                "instance",
+                f"<{n} users with per-user radii>",
+                "too many linked pairs to list for its components",
+            )
         if uniform and distinct.shape[0] >= 4 and _in_general_position(distinct):
             rep = np.empty(distinct.shape[0], dtype=np.int64)
             rep[first] = np.arange(n)

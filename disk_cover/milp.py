@@ -65,7 +65,7 @@ class CoverResult:
     n_components: independent components of the final reduced model.
     n_iterations: row-generation rounds.
     n_user_components: components of the whole instance (users linked when one disk can
-        cover both).
+        cover both); 0 when not counted (per-user radii, too many linked pairs to list).
     """
 
     stops: NDArray[np.float64]
@@ -153,13 +153,16 @@ def _greedy(cover: sp.csc_matrix, weights: NDArray[np.float64]) -> NDArray[np.in
     return np.array(sorted(kept), dtype=np.int64)
 
 
-def _lp_primal(cover: sp.csc_matrix) -> NDArray[np.float64]:
-    """The LP relaxation's primal x of min{1x : cover x >= 1, 0 <= x <= 1} (highspy)."""
+def _lp_primal(cover: sp.csc_matrix, time_limit: float | None = None) -> NDArray[np.float64] | None:
+    """The LP relaxation's primal x of min{1x : cover x >= 1, 0 <= x <= 1} (highspy);
+    None when the time limit ends it first."""
     import highspy
 
     m, c = cover.shape
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
+    if time_limit is not None:
+        h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
     lp = highspy.HighsLp()
     lp.num_col_ = c
     lp.num_row_ = m
@@ -176,18 +179,26 @@ def _lp_primal(cover: sp.csc_matrix) -> NDArray[np.float64]:
     lp.a_matrix_.value_ = np.ones(a.nnz)
     h.passModel(lp)
     h.run()
+    if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+        return None
     return np.asarray(h.getSolution().col_value, dtype=np.float64)
 
 
-def _dive(cover: sp.csc_matrix) -> NDArray[np.int64]:
+def _dive(cover: sp.csc_matrix, deadline: float | None = None) -> NDArray[np.int64] | None:
     """LP diving: solve the LP over the unserved rows, take the column with the largest x
-    (and every column at 1), repeat. One LP per chosen stop (tens)."""
+    (and every column at 1), repeat. One LP per chosen stop (tens). None if the deadline
+    (a ``time.perf_counter`` value) passes first."""
     m, _ = cover.shape
     csr = cover.tocsr()
     rows = np.arange(m)
     chosen: list[int] = []
     while rows.size:
-        x = _lp_primal(csr[rows].tocsc())
+        left = None if deadline is None else deadline - time.perf_counter()
+        if left is not None and left <= 0:
+            return None
+        x = _lp_primal(csr[rows].tocsc(), left)
+        if x is None:
+            return None
         take = np.flatnonzero(x >= 1.0 - 1e-9)
         if take.size == 0:
             take = np.array([int(np.argmax(x))])
@@ -213,12 +224,13 @@ def _solve_highs(
 
     m, c = cover.shape
     started = time.perf_counter()
-    lp, y = lp_dual(cover)
+    deadline = None if time_limit is None else started + time_limit
+    lp, y = lp_dual(cover, time_limit=time_limit)
     lower = max(_int_bound(lp + 1e-6 - 1e-9), int(at_least))
     best = min((_greedy(cover, y), _greedy(cover, np.zeros(m))), key=len)
     if best.shape[0] > lower:
-        dived = _dive(cover)
-        if dived.shape[0] < best.shape[0]:
+        dived = _dive(cover, deadline)
+        if dived is not None and dived.shape[0] < best.shape[0]:
             best = dived
     if best.shape[0] <= lower:
         return _Solved(Status.OPTIMAL, best, int(best.shape[0]))
@@ -582,7 +594,10 @@ def solve_milp(
     solve_component = _BACKEND[backend]
 
     unit_of, n_units = cand.units(instance, d2d)
-    n_user_components, _ = cand.user_components(instance, d2d=d2d)
+    try:
+        n_user_components, _ = cand.user_components(instance, d2d=d2d)
+    except ParameterError:
+        n_user_components = 0  # per-user radii and too dense to list: not counted
 
     def finish(status: Status, stops: NDArray[np.float64], bound: int | None, model: _Model | None,
                n_comp: int, rounds: int, hist: list[tuple[int, int, int]]) -> CoverResult:

@@ -196,3 +196,26 @@ def test_too_fine_grid_reports_estimated_count() -> None:
     inst = hppp(20 / 4e6, seed=1)
     with pytest.raises(ParameterError, match=r"about [\d,]+ grid candidates"):
         solve_milp(inst, candidates="grid", grid_spacing=0.01)
+
+
+TINY_DATA = [p for p in SMALL if load_instance(p).n <= 60]
+
+
+@pytest.mark.skipif(not TINY_DATA, reason="no small data/ instances")
+@pytest.mark.parametrize("path", TINY_DATA, ids=[p.stem for p in TINY_DATA])
+def test_backends_agree_on_data(path: Path) -> None:
+    inst = load_instance(path)
+    for d2d in (False, True):
+        a = solve_milp(inst, d2d=d2d, backend="highs")
+        b = solve_milp(inst, d2d=d2d, backend="cbc")
+        check(a, inst)
+        check(b, inst)
+        assert a.status is b.status is Status.OPTIMAL and a.objective == b.objective
+
+
+def test_naive_time_limit_is_honoured() -> None:
+    inst = hppp(700 / 4e6, seed=3, pairs=True)
+    res = solve_milp(inst, row_generation=False, reduce=False, time_limit=2.0)
+    check(res, inst)
+    assert res.runtime < 2.0 + 10.0  # building the naive model itself is not interruptible
+    assert res.status in (Status.TIME_LIMIT, Status.OPTIMAL)
