@@ -5,9 +5,10 @@
 nearest  the paper's minimum path selection strategy: from the origin, always fly to the
          nearest unvisited stop (ties to the lower index). O(m^2) with numpy. No bound.
 ortools  OR-Tools routing, one vehicle with a fixed start at the origin and a free end (a
-         dummy end node at zero cost from every stop), guided local search from the
-         nearest path until the time limit (default :func:`default_time_limit`: 0.2 s +
-         40 ms per stop, at most 30 s). Never longer than ``nearest``. No bound.
+         dummy end node at zero cost from every stop): greedy descents from Christofides and
+         from the nearest path, then an iterated 2-opt / Or-opt pass on the float distances,
+         within the time limit (default :func:`default_time_limit`: 0.2 s + 23 ms per stop,
+         at most 30 s). Never longer than ``nearest``. No bound.
          See :mod:`disk_cover.tsp_ortools`.
 exact    a proven optimal path: a MILP on HiGHS (edge variables of the complete graph,
          degree constraints, subtour elimination constraints added as they are
@@ -141,7 +142,7 @@ def plan_path(
     stops: (m, 2) stop points w_U[m]; duplicates and stops at the origin are legal.
     method: "ortools" (default), "exact" or "nearest" (see the module docstring).
     closed: return to the origin (a tour) instead of ending at the last stop.
-    time_limit: seconds; None gives the method's default (ortools: 0.2 s + 40 ms per
+    time_limit: seconds; None gives the method's default (ortools: 0.2 s + 23 ms per
         stop, at most 30 s; exact: 300 s; nearest: ignored).
 
     Returns a :class:`PathResult`; no stops give order [] and length 0.
