@@ -1,0 +1,104 @@
+"""The methods that ``bench.compare`` runs: each turns an instance and a coverage mode into a
+set of stop points (SPs), with its own trajectory where the method has one.
+
+A method reports what it found and nothing else: whether the SPs serve every user is decided
+afterwards by :func:`disk_cover.verify`, and the lower bound they are held against comes from
+:mod:`bench.compare`, not from the method.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from disk_cover.instance import Instance
+from disk_cover.status import Status
+
+__all__ = ["Cover", "METHODS", "run_method", "grid_spacing_for"]
+
+
+@dataclass(frozen=True)
+class Cover:
+    """What one method returned for one (instance, mode).
+
+    stops: (m, 2) SPs, in the method's own visiting order when it has one.
+    own_order: True when ``stops`` is in the method's own trajectory order (the heuristics);
+        False for covers that come without a path (the MILPs: pathed by the bench).
+    status: the method's own status.
+    bound: a proven lower bound on the SP count of (P1) in this mode, or None. The grid MILP's
+        bound bounds the grid problem only and is never reported here.
+    runtime: seconds.
+    note: anything worth a word in the table (a time limit hit, a bound of the grid only).
+    """
+
+    stops: NDArray[np.float64]
+    own_order: bool
+    status: Status
+    bound: float | None
+    runtime: float
+    note: str = ""
+
+
+def grid_spacing_for(instance: Instance) -> float:
+    """The grid MILP's spacing in the comparison: R / 4 of the smallest radius (a 2 km square
+    with R = 400 m gives a 21 x 21 grid)."""
+    return float(instance.radii.min()) / 4.0
+
+
+def _milp(candidates: str) -> Callable[[Instance, bool, float | None, int | None], Cover]:
+    def run(instance: Instance, d2d: bool, time_limit: float | None, threads: int | None) -> Cover:
+        from disk_cover.milp import solve_milp
+
+        spacing = grid_spacing_for(instance) if candidates == "grid" else None
+        res = solve_milp(
+            instance,
+            candidates=candidates,
+            grid_spacing=spacing,
+            d2d=d2d,
+            time_limit=time_limit,
+            threads=threads,
+        )
+        bound = float(res.bound) if res.bound_scope == "P1" and res.bound is not None else None
+        note = "" if candidates == "exact" else f"grid {spacing:g} m; its bound holds for the grid only"
+        if res.status is Status.TIME_LIMIT:
+            note = (note + "; " if note else "") + "time limit"
+        stops = np.asarray(res.stops, dtype=np.float64).reshape(-1, 2)
+        return Cover(stops, False, res.status, bound, res.runtime, note)
+
+    return run
+
+
+def _plan(name: str) -> Callable[[Instance, bool, float | None, int | None], Cover]:
+    def run(instance: Instance, d2d: bool, time_limit: float | None, threads: int | None) -> Cover:
+        import heuristics
+
+        t0 = time.perf_counter()
+        if name == "kmeans":
+            plan = heuristics.kmeans_plan(instance, d2d=d2d, seed=0)
+        elif name == "strip":
+            plan = heuristics.strip_plan(instance)
+        else:
+            plan = heuristics.greedy_plan(instance, d2d=d2d)
+        runtime = time.perf_counter() - t0
+        note = "strict cover" if name == "strip" and d2d else ""
+        return Cover(np.asarray(plan.stops, dtype=np.float64), True, plan.status, None, runtime, note)
+
+    return run
+
+
+METHODS: dict[str, Callable[[Instance, bool, float | None, int | None], Cover]] = {
+    "milp-exact": _milp("exact"),
+    "milp-grid": _milp("grid"),
+    "kmeans": _plan("kmeans"),
+    "strip": _plan("strip"),
+    "greedy": _plan("greedy"),
+}
+"""Every method by name, in the table's order."""
+
+
+def run_method(name: str, instance: Instance, d2d: bool, time_limit: float | None, threads: int | None) -> Cover:
+    return METHODS[name](instance, d2d, time_limit, threads)
