@@ -36,7 +36,8 @@ One row per (instance, method, mode):
     note
 
 The guard: the exit status is 1 when any row fails verification or reports fewer SPs than
-the proven lower bound of its instance and mode, and those rows are named on stderr. A bad
+the proven lower bound of its instance and mode, and those rows are named on stderr; also
+when a method raises on an instance (a bug: named in one line, the other instances go on). A bad
 instance file gives a one-line error on stderr and exit status 2 (when nothing else failed),
 and the other instances' results are still written.
 """
@@ -107,7 +108,9 @@ class Settings:
 
 
 # ------------------------------------------------------------------------------ bounds
-def proven_lower_bound(instance: Instance, d2d: bool, covers: dict[str, Cover]) -> tuple[int | None, str]:
+def proven_lower_bound(
+    instance: Instance, d2d: bool, covers: dict[str, Cover]
+) -> tuple[int | None, str]:
     """The best proven lower bound on the SP count, and what proves it.
 
     Sources: the exact MILP's bound (valid for (P1): its candidates contain an optimum), the
@@ -162,7 +165,14 @@ def best_path(instance: Instance, d2d: bool, cover: Cover, path_time_limit: floa
     identity = np.arange(m, dtype=np.int64)
     nearest = plan_path(origin, stops, method="nearest")
     own_length = path_length(origin, stops) if cover.own_order else nearest.length
-    options.append((own_length, "own" if cover.own_order else "nearest", stops, identity if cover.own_order else nearest.order))
+    options.append(
+        (
+            own_length,
+            "own" if cover.own_order else "nearest",
+            stops,
+            identity if cover.own_order else nearest.order,
+        )
+    )
     if cover.own_order:
         options.append((nearest.length, "nearest", stops, nearest.order))
     path_opt = None
@@ -210,7 +220,9 @@ def evaluate(path: str, settings: Settings) -> list[Row]:
             cover, p = covers[name], pathed[name]
             cov = verify(instance, p.stops, d2d=d2d)
             m = int(p.stops.shape[0])
-            note = "; ".join(s for s in (cover.note, f"bound by {why}" if lower is not None else "") if s)
+            note = "; ".join(
+                s for s in (cover.note, f"bound by {why}" if lower is not None else "") if s
+            )
             rows.append(
                 Row(
                     instance=instance.name,
@@ -237,7 +249,9 @@ def evaluate(path: str, settings: Settings) -> list[Row]:
     return rows
 
 
-def _figure(instance: Instance, d2d: bool, rows: list[Row], pathed: dict[str, Pathed], folder: Path) -> None:
+def _figure(
+    instance: Instance, d2d: bool, rows: list[Row], pathed: dict[str, Pathed], folder: Path
+) -> None:
     """The best plan of the instance in this mode (fewest SPs, then shortest path)."""
     from heuristics.plan import make_plan
     from heuristics.plot import save_plan_figure
@@ -295,8 +309,55 @@ def _atomic_write(path: Path, text: str) -> None:
 
 def markdown_table(rows: Sequence[Row], columns: Sequence[str] = COLUMNS) -> str:
     head = "| " + " | ".join(columns) + " |\n| " + " | ".join("---" for _ in columns) + " |\n"
-    body = "".join("| " + " | ".join(_fmt(getattr(r, c), c) for c in columns) + " |\n" for r in rows)
+    body = "".join(
+        "| " + " | ".join(_fmt(getattr(r, c), c) for c in columns) + " |\n" for r in rows
+    )
     return head + body
+
+
+def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:
+    """Per (method, mode): instances, mean SPs, mean and max SP gap, mean path gap, mean
+    seconds, and whether every row verified."""
+    out = []
+    keys = sorted(
+        {(r.method, r.mode) for r in rows},
+        key=lambda k: (list(METHODS).index(k[0]) if k[0] in METHODS else 99, k[1]),
+    )
+    for method, mode in keys:
+        rs = [r for r in rows if r.method == method and r.mode == mode]
+        gaps = [r.sp_gap for r in rs if r.sp_gap is not None]
+        pgaps = [r.path_gap for r in rs if r.path_gap is not None]
+        out.append(
+            {
+                "method": method,
+                "mode": mode,
+                "instances": len(rs),
+                "mean_stops": float(np.mean([r.stops for r in rs])),
+                "mean_sp_gap": float(np.mean(gaps)) if gaps else None,
+                "max_sp_gap": float(np.max(gaps)) if gaps else None,
+                "mean_path_gap": float(np.mean(pgaps)) if pgaps else None,
+                "mean_runtime_s": float(np.mean([r.runtime_s for r in rs])),
+                "all_verified": all(r.verified for r in rs),
+            }
+        )
+    return out
+
+
+def summary_markdown(rows: Sequence[Row]) -> str:
+    summ = summary_rows(rows)
+    cols = [
+        "method",
+        "mode",
+        "instances",
+        "mean_stops",
+        "mean_sp_gap",
+        "max_sp_gap",
+        "mean_path_gap",
+        "mean_runtime_s",
+        "all_verified",
+    ]
+    head = "| " + " | ".join(cols) + " |\n| " + " | ".join("---" for _ in cols) + " |\n"
+    return head + "".join("| " + " | ".join(_fmt(s[c], c) for c in cols) + " |\n" for s in summ)
 
 
 def write_results(rows: Sequence[Row], out: Path) -> None:
@@ -309,6 +370,7 @@ def write_results(rows: Sequence[Row], out: Path) -> None:
     writer.writerows(records)
     _atomic_write(out / "results.csv", buf.text())
     _atomic_write(out / "results.md", markdown_table(rows))
+    _atomic_write(out / "summary.md", summary_markdown(rows))
 
 
 class _CsvBuffer:
@@ -336,7 +398,13 @@ def print_table(rows: Sequence[Row]) -> None:
     }  # fmt: skip
     table = Table(title="bench.compare (all columns: results/results.md)")
     for key, head in shown.items():
-        table.add_column(head, no_wrap=key in ("instance", "method"), justify="left" if key in ("instance", "method", "mode", "path_method", "status") else "right")
+        table.add_column(
+            head,
+            no_wrap=key in ("instance", "method"),
+            justify="left"
+            if key in ("instance", "method", "mode", "path_method", "status")
+            else "right",
+        )
     for i, r in enumerate(rows):
         ok = r.verified and (r.lower_bound is None or r.stops >= r.lower_bound)
         nxt = rows[i + 1] if i + 1 < len(rows) else None
@@ -353,21 +421,36 @@ def guard(rows: Sequence[Row]) -> list[str]:
     bad = []
     for r in rows:
         if not r.verified:
-            bad.append(f"{r.instance} {r.method} {r.mode}: verify finds users unserved by its {r.stops} SPs")
+            bad.append(
+                f"{r.instance} {r.method} {r.mode}: verify finds users unserved by its {r.stops} SPs"
+            )
         if r.lower_bound is not None and r.stops < r.lower_bound:
-            bad.append(f"{r.instance} {r.method} {r.mode}: {r.stops} SPs, below the proven lower bound {r.lower_bound}")
+            bad.append(
+                f"{r.instance} {r.method} {r.mode}: {r.stops} SPs, below the proven lower bound {r.lower_bound}"
+            )
     return bad
 
 
 # ------------------------------------------------------------------------ command line
 def _parser() -> ArgumentParser:
-    p = ArgumentParser(prog=PROG, description="Compare SP counts, bounds and path lengths of every method.")
+    p = ArgumentParser(
+        prog=PROG, description="Compare SP counts, bounds and path lengths of every method."
+    )
     p.add_argument("--instances", nargs="+", required=True, help="instance JSON files")
-    p.add_argument("--methods", default=",".join(METHODS), help=f"comma-separated, of: {', '.join(METHODS)}")
+    p.add_argument(
+        "--methods", default=",".join(METHODS), help=f"comma-separated, of: {', '.join(METHODS)}"
+    )
     p.add_argument("--modes", default=",".join(MODES), help="comma-separated, of: strict, d2d")
     p.add_argument("--time-limit", type=float, default=60.0, help="seconds per MILP (default 60)")
-    p.add_argument("--path-time-limit", type=float, default=None, help="seconds per OR-Tools and exact path (default: plan_path's own, which scales with the SP count)")
-    p.add_argument("--jobs", type=int, default=1, help="instances in parallel processes (default 1)")
+    p.add_argument(
+        "--path-time-limit",
+        type=float,
+        default=None,
+        help="seconds per OR-Tools and exact path (default: plan_path's own, which scales with the SP count)",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=1, help="instances in parallel processes (default 1)"
+    )
     p.add_argument("--out", default="results", help="output folder (default results/)")
     p.add_argument("--no-figures", action="store_true", help="skip the per-instance figures")
     return p
@@ -383,14 +466,26 @@ def _settings(args: Any) -> Settings:
         if m not in MODES:
             raise ParameterError("--modes", m, "unknown mode (known: strict, d2d)")
     if not methods or not modes:
-        raise ParameterError("--methods" if not methods else "--modes", "", "must name at least one")
-    for name, value in (("--time-limit", args.time_limit), ("--path-time-limit", args.path_time_limit)):
+        raise ParameterError(
+            "--methods" if not methods else "--modes", "", "must name at least one"
+        )
+    for name, value in (
+        ("--time-limit", args.time_limit),
+        ("--path-time-limit", args.path_time_limit),
+    ):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise ParameterError(name, value, "must be a number > 0 (seconds)")
     if args.jobs < 1:
         raise ParameterError("--jobs", args.jobs, "must be >= 1")
     figures = None if args.no_figures else Path(args.out) / "figures"
-    return Settings(methods, modes, float(args.time_limit), args.path_time_limit, 1 if args.jobs > 1 else None, figures)
+    return Settings(
+        methods,
+        modes,
+        float(args.time_limit),
+        args.path_time_limit,
+        1 if args.jobs > 1 else None,
+        figures,
+    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -408,26 +503,43 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"{PROG}: error: {exc}", file=sys.stderr)
             bad_files += 1
     results: dict[str, list[Row]] = {}
+    crashed: list[str] = []
+
+    def failed(path: str, exc: BaseException) -> None:
+        # a method that raises is a bug: name it in one line, go on with the other instances
+        crashed.append(path)
+        print(f"{PROG}: FAILED: {path}: {type(exc).__name__}: {exc}", file=sys.stderr)
+
     with Progress(transient=True, disable=not sys.stderr.isatty()) as progress:
         task = progress.add_task("instances", total=len(good))
         if args.jobs > 1 and len(good) > 1:
             with ProcessPoolExecutor(max_workers=args.jobs) as pool:
                 futures = {pool.submit(evaluate, p, settings): p for p in good}
                 for fut in as_completed(futures):
-                    results[futures[fut]] = fut.result()
+                    try:
+                        results[futures[fut]] = fut.result()
+                    except Exception as exc:
+                        failed(futures[fut], exc)
                     progress.advance(task)
         else:
             for p in good:
-                results[p] = evaluate(p, settings)
+                try:
+                    results[p] = evaluate(p, settings)
+                except Exception as exc:
+                    failed(p, exc)
                 progress.advance(task)
-    rows = [r for p in good for r in results[p]]
+    rows = [r for p in good if p in results for r in results[p]]
     write_results(rows, Path(args.out))
     print_table(rows)
-    print(f"wrote {args.out}/results.json, results.csv, results.md" + ("" if settings.figures is None else f" and {settings.figures}/"))
+    print(summary_markdown(rows))
+    print(
+        f"wrote {args.out}/results.json, results.csv, results.md, summary.md"
+        + ("" if settings.figures is None else f" and {settings.figures}/")
+    )
     offenders = guard(rows)
     for line in offenders:
         print(f"{PROG}: GUARD: {line}", file=sys.stderr)
-    if offenders:
+    if offenders or crashed:
         return 1
     return 2 if bad_files else 0
 

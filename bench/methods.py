@@ -63,7 +63,11 @@ def _milp(candidates: str) -> Callable[[Instance, bool, float | None, int | None
             threads=threads,
         )
         bound = float(res.bound) if res.bound_scope == "P1" and res.bound is not None else None
-        note = "" if candidates == "exact" else f"grid {spacing:g} m; its bound holds for the grid only"
+        note = (
+            ""
+            if candidates == "exact"
+            else f"grid {spacing:g} m; its bound holds for the grid only"
+        )
         if res.status is Status.TIME_LIMIT:
             note = (note + "; " if note else "") + "time limit"
         stops = np.asarray(res.stops, dtype=np.float64).reshape(-1, 2)
@@ -85,7 +89,9 @@ def _plan(name: str) -> Callable[[Instance, bool, float | None, int | None], Cov
             plan = heuristics.greedy_plan(instance, d2d=d2d)
         runtime = time.perf_counter() - t0
         note = "strict cover" if name == "strip" and d2d else ""
-        return Cover(np.asarray(plan.stops, dtype=np.float64), True, plan.status, None, runtime, note)
+        return Cover(
+            np.asarray(plan.stops, dtype=np.float64), True, plan.status, None, runtime, note
+        )
 
     return run
 
@@ -100,5 +106,7 @@ METHODS: dict[str, Callable[[Instance, bool, float | None, int | None], Cover]] 
 """Every method by name, in the table's order."""
 
 
-def run_method(name: str, instance: Instance, d2d: bool, time_limit: float | None, threads: int | None) -> Cover:
+def run_method(
+    name: str, instance: Instance, d2d: bool, time_limit: float | None, threads: int | None
+) -> Cover:
     return METHODS[name](instance, d2d, time_limit, threads)

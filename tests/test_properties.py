@@ -21,12 +21,20 @@ def instances(draw: st.DrawFn) -> Instance:
     users = np.array([[draw(coord), draw(coord)] for _ in range(n)])
     perm = draw(st.permutations(list(range(n))))
     n_pairs = draw(st.integers(min_value=0, max_value=n // 2))
-    pairs = np.array([[perm[2 * k], perm[2 * k + 1]] for k in range(n_pairs)], dtype=np.int64).reshape(-1, 2)
+    pairs = np.array(
+        [[perm[2 * k], perm[2 * k + 1]] for k in range(n_pairs)], dtype=np.int64
+    ).reshape(-1, 2)
     radius = draw(st.floats(min_value=50.0, max_value=500.0))
     radii = None
     if draw(st.booleans()):
         radii = np.array([draw(st.floats(min_value=30.0, max_value=500.0)) for _ in range(n)])
-    return Instance(users=users, radius=radius, user_radii=radii, pairs=pairs, region=np.array([0.0, 0.0, 1500.0, 1500.0]))
+    return Instance(
+        users=users,
+        radius=radius,
+        user_radii=radii,
+        pairs=pairs,
+        region=np.array([0.0, 0.0, 1500.0, 1500.0]),
+    )
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
