@@ -483,7 +483,7 @@ def _settings(args: Any) -> Settings:
         modes,
         float(args.time_limit),
         args.path_time_limit,
-        1 if args.jobs > 1 else None,
+        None,  # the solvers' own thread defaults (threads=1 per worker hit a HiGHS failure)
         figures,
     )
 
