@@ -219,3 +219,81 @@ def test_naive_time_limit_is_honoured() -> None:
     check(res, inst)
     assert res.runtime < 2.0 + 10.0  # building the naive model itself is not interruptible
     assert res.status in (Status.TIME_LIMIT, Status.OPTIMAL)
+
+
+# --------------------------------------------------------------------------- local search
+def _enclosing_radius_brute(pts: np.ndarray) -> float:
+    """The minimum enclosing circle's radius by brute force: the best circle through two
+    points as a diameter or through three points that holds all of them."""
+    best = math.inf
+    k = pts.shape[0]
+    centres = [pts[0]]
+    for i in range(k):
+        for j in range(i + 1, k):
+            centres.append((pts[i] + pts[j]) / 2.0)
+            for m in range(j + 1, k):
+                a, b, c = pts[i], pts[j], pts[m]
+                den = 2.0 * ((a[0] - c[0]) * (b[1] - c[1]) - (b[0] - c[0]) * (a[1] - c[1]))
+                if abs(den) < 1e-9:
+                    continue
+                sa = a @ a - c @ c
+                sb = b @ b - c @ c
+                centres.append(np.array([
+                    (sa * (b[1] - c[1]) - sb * (a[1] - c[1])) / den,
+                    (sb * (a[0] - c[0]) - sa * (b[0] - c[0])) / den,
+                ]))
+    for ctr in centres:
+        best = min(best, float(np.hypot(*(pts - ctr).T).max()))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_mec_center_is_the_minimum_enclosing_circle(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0, 100, size=(3 + seed * 2, 2))
+    c = milp_module._mec_center(pts, np.random.default_rng(0))
+    r = float(np.hypot(*(pts - c).T).max())
+    assert r == pytest.approx(_enclosing_radius_brute(pts), rel=1e-9, abs=1e-9)
+
+
+def test_mec_center_degenerate_sets() -> None:
+    rng = np.random.default_rng(0)
+    one = np.array([[3.0, 4.0]])
+    assert np.allclose(milp_module._mec_center(one, rng), [3.0, 4.0])
+    line = np.array([[0.0, 0.0], [1.0, 0.0], [4.0, 0.0], [2.0, 0.0], [4.0, 0.0]])
+    assert np.allclose(milp_module._mec_center(line, rng), [2.0, 0.0])
+
+
+@pytest.mark.parametrize("d2d", [False, True])
+def test_local_search_shrinks_a_cover_and_keeps_it_valid(d2d: bool) -> None:
+    inst = hppp(400 / 4e6, seed=4, pairs=True)
+    opt = solve_milp(inst, d2d=d2d)
+    assert opt.status is Status.OPTIMAL and opt.objective is not None
+    # a wasteful cover: a stop at every 20th user plus the optimum
+    users = np.asarray(inst.users)
+    start = np.vstack([opt.stops, users[::20]])
+    out = milp_module._local_search(inst, start, d2d, opt.objective, None)
+    assert verify(inst, out, d2d=d2d).all_served
+    assert opt.objective <= out.shape[0] < start.shape[0]
+    # never below the floor it is given
+    same = milp_module._local_search(inst, opt.stops, d2d, opt.objective, None)
+    assert same.shape[0] == opt.objective
+
+
+def test_local_search_skips_per_user_radii() -> None:
+    inst = tiny(3, 7, pairs=False, varied=True)
+    start = np.asarray(inst.users).copy()
+    out = milp_module._local_search(inst, start, False, 0, None)
+    assert out is start
+
+
+def test_time_limited_cover_near_the_bound() -> None:
+    # dense users: the row generation alone does not finish in 6 s; the local search's cover
+    # (reserved share of the limit) is valid and stays close to the proven bound
+    inst = hppp(5000 / 4e6, seed=1, pairs=True)
+    res = solve_milp(inst, time_limit=6.0)
+    check(res, inst)
+    assert res.runtime < 6.0 + 5.0
+    if res.status is Status.TIME_LIMIT:
+        assert res.objective is not None and res.bound is not None
+        assert res.objective <= res.bound + 3
