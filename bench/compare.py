@@ -47,9 +47,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import sys
-import tempfile
 import time
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -63,6 +61,7 @@ from numpy.typing import NDArray
 from bench.methods import METHODS, Cover, run_method
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import DiskCoverError, ParameterError
+from disk_cover.files import atomic_write_text
 from disk_cover.instance import Instance, load_instance
 from disk_cover.path import path_length, plan_path
 from disk_cover.verify import verify
@@ -292,21 +291,6 @@ def _fmt(value: Any, key: str) -> str:
     return str(value)
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def markdown_table(rows: Sequence[Row], columns: Sequence[str] = COLUMNS) -> str:
     head = "| " + " | ".join(columns) + " |\n| " + " | ".join("---" for _ in columns) + " |\n"
     body = "".join(
@@ -363,14 +347,14 @@ def summary_markdown(rows: Sequence[Row]) -> str:
 def write_results(rows: Sequence[Row], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     records = [asdict(r) for r in rows]
-    _atomic_write(out / "results.json", json.dumps(records, indent=1, allow_nan=False) + "\n")
+    atomic_write_text(out / "results.json", json.dumps(records, indent=1, allow_nan=False) + "\n")
     buf = _CsvBuffer()
     writer = csv.DictWriter(buf, fieldnames=COLUMNS)
     writer.writeheader()
     writer.writerows(records)
-    _atomic_write(out / "results.csv", buf.text())
-    _atomic_write(out / "results.md", markdown_table(rows))
-    _atomic_write(out / "summary.md", summary_markdown(rows))
+    atomic_write_text(out / "results.csv", buf.text())
+    atomic_write_text(out / "results.md", markdown_table(rows))
+    atomic_write_text(out / "summary.md", summary_markdown(rows))
 
 
 class _CsvBuffer:

@@ -24,7 +24,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 from pathlib import Path
@@ -35,6 +34,7 @@ from numpy.typing import NDArray
 
 from disk_cover.channel import channel_radius
 from disk_cover.errors import InstanceError
+from disk_cover.files import atomic_write_text
 
 __all__ = ["Instance", "load_instance", "save_instance", "SCHEMA_VERSION", "DEFAULT_ALTITUDE"]
 
@@ -449,18 +449,4 @@ def load_instance(path: str | os.PathLike[str]) -> Instance:
 def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:
     """Write an instance as JSON, atomically: the file is either the whole instance or
     untouched (a temporary file in the same folder is renamed over it)."""
-    p = Path(path)
-    text = json.dumps(instance.to_dict(), allow_nan=False)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.write("\n")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write_text(path, json.dumps(instance.to_dict(), allow_nan=False) + "\n")
