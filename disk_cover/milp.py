@@ -695,9 +695,15 @@ def solve_milp(
     Each round's model is reduced (dominated candidates, implied rows,
     :func:`disk_cover.candidates.reduce_cover`) and split into independent components
     (rows sharing no candidate), each solved alone; a component whose rows did not change
-    keeps its proven solution. The time limit covers the whole solve; on expiry the result
-    holds the best cover (the last solution, completed by one stop per small cell of unserved
-    users) and the best proven bound, status TIME_LIMIT.
+    keeps its proven solution.
+
+    Upper bounds (exact candidates, equal radii): after round ``SEARCH_AFTER``, whenever the
+    proven bound rises, the round's stops are completed to a cover of all users and shrunk by
+    :func:`_local_search` (k-centre Lloyd iterations on the full instance); a cover whose size
+    meets the proven bound ends the solve as OPTIMAL. The time limit covers the whole solve,
+    ``SEARCH_SHARE`` of it kept for the last search; on expiry the result holds the best cover
+    (the local search's, or the last solution completed by one stop per small cell of
+    unserved users) and the best proven bound, status TIME_LIMIT.
 
     Every returned cover is checked by :func:`disk_cover.verify` in its mode; a failure is an
     :class:`InternalError`, never a result.
