@@ -276,6 +276,11 @@ def _solve_highs(
     x0[best] = 1.0
     start.col_value = x0.tolist()
     h.setSolution(start)
+    if threads is not None:
+        # HiGHS keeps one task scheduler per process, sized by the first parallel solve; a
+        # solve asking for another thread count then fails with model status "Not Set"
+        # unless the scheduler is reset first.
+        highspy.Highs.resetGlobalScheduler(True)
     h.run()
     ms = h.getModelStatus()
     info = h.getInfo()
