@@ -199,19 +199,24 @@ def initial_centres(
             perm = rng.permutation(n)
             pts = users[perm]
             mind = np.full(n, np.inf)
+            taken = np.zeros(n, dtype=bool)  # users at a chosen centre's very coordinates
             chosen: list[int] = []
             for _j in range(k):
-                ok = np.flatnonzero(mind >= dist)
+                # at distance 0 (the last level) any user off the chosen centres will do,
+                # even one whose distance to them underflows to 0
+                ok = np.flatnonzero(mind >= dist if dist > 0 else ~taken)
                 if ok.size == 0:
                     break
                 i = int(ok[0])
                 chosen.append(i)
                 mind = np.minimum(mind, np.linalg.norm(pts - pts[i], axis=1))
+                taken |= (pts == pts[i]).all(axis=1)
             if len(chosen) == k:
                 return pts[chosen].copy(), dist
-        if dist < 1e-9:  # cannot happen when k <= the distinct users; a guard against loops
+        if dist == 0:  # cannot happen when k <= the distinct users; a guard against loops
             raise ParameterError("k", k, "more initial centres than distinct users")
-        dist *= relax
+        # below 1e-9 m go straight to 0, so that distinct users however close are accepted
+        dist = dist * relax if dist * relax >= 1e-9 else 0.0
 
 
 def _distinct_users(instance: Instance) -> int:

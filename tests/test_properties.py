@@ -5,7 +5,7 @@ proven lower bounds (the exact MILP's and the packing bound) in the same mode.""
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import heuristics
@@ -37,8 +37,20 @@ def instances(draw: st.DrawFn) -> Instance:
     )
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(inst=instances(), d2d=st.booleans())
+# found by this test: two distinct users 2.7e-263 m apart (K-means' d_gamma relaxation
+# stopped at 1e-9 m and refused K = 2)
+@example(
+    inst=Instance(
+        users=np.array([[0.0, 0.0], [0.0, 2.69815697e-263]]),
+        radius=50.0,
+        region=np.array([0.0, 0.0, 1500.0, 1500.0]),
+    ),
+    d2d=False,
+)
 def test_heuristics_respect_proven_bounds(inst: Instance, d2d: bool) -> None:
     exact = solve_milp(inst, d2d=d2d)
     assert exact.status.name == "OPTIMAL"
