@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -175,6 +176,34 @@ def check_packing(instance: Instance, users: ArrayLike, *, d2d: bool = False) ->
 
 
 # --------------------------------------------------------------------------- LP
+def cover_lp(cover: sp.csc_matrix, *, upper: float, time_limit: float | None = None) -> Any:
+    """A HiGHS solver holding the LP relaxation min{1x : cover x >= 1, 0 <= x <= upper} of a
+    set cover (rows x columns), quiet, ready to run."""
+    import highspy
+
+    m, c = cover.shape
+    h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    if time_limit is not None:
+        h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
+    lp = highspy.HighsLp()
+    lp.num_col_ = c
+    lp.num_row_ = m
+    lp.col_cost_ = np.ones(c)
+    lp.col_lower_ = np.zeros(c)
+    lp.col_upper_ = np.full(c, upper)
+    lp.row_lower_ = np.ones(m)
+    lp.row_upper_ = np.full(m, highspy.kHighsInf)
+    a = cover.tocsc()
+    a.sort_indices()
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.start_ = a.indptr.astype(np.int32)
+    lp.a_matrix_.index_ = a.indices.astype(np.int32)
+    lp.a_matrix_.value_ = np.ones(a.nnz)
+    h.passModel(lp)
+    return h
+
+
 def lp_dual(
     cover: sp.csc_matrix, *, solver: str = "highs", time_limit: float | None = None
 ) -> tuple[float, NDArray[np.float64]]:
@@ -190,25 +219,7 @@ def lp_dual(
     if solver == "highs":
         import highspy
 
-        h = highspy.Highs()
-        h.setOptionValue("output_flag", False)
-        if time_limit is not None:
-            h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
-        lp = highspy.HighsLp()
-        lp.num_col_ = c
-        lp.num_row_ = m
-        lp.col_cost_ = np.ones(c)
-        lp.col_lower_ = np.zeros(c)
-        lp.col_upper_ = np.full(c, highspy.kHighsInf)
-        lp.row_lower_ = np.ones(m)
-        lp.row_upper_ = np.full(m, highspy.kHighsInf)
-        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-        a = cover.tocsc()
-        a.sort_indices()
-        lp.a_matrix_.start_ = a.indptr.astype(np.int32)
-        lp.a_matrix_.index_ = a.indices.astype(np.int32)
-        lp.a_matrix_.value_ = np.ones(a.nnz)
-        h.passModel(lp)
+        h = cover_lp(cover, upper=highspy.kHighsInf, time_limit=time_limit)
         h.run()
         y = np.asarray(h.getSolution().row_dual, dtype=np.float64)
     elif solver == "clarabel":

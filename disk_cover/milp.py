@@ -161,26 +161,9 @@ def _lp_primal(cover: sp.csc_matrix, time_limit: float | None = None) -> NDArray
     None when the time limit ends it first."""
     import highspy
 
-    m, c = cover.shape
-    h = highspy.Highs()
-    h.setOptionValue("output_flag", False)
-    if time_limit is not None:
-        h.setOptionValue("time_limit", max(float(time_limit), 1e-3))
-    lp = highspy.HighsLp()
-    lp.num_col_ = c
-    lp.num_row_ = m
-    lp.col_cost_ = np.ones(c)
-    lp.col_lower_ = np.zeros(c)
-    lp.col_upper_ = np.ones(c)
-    lp.row_lower_ = np.ones(m)
-    lp.row_upper_ = np.full(m, highspy.kHighsInf)
-    a = cover.tocsc()
-    a.sort_indices()
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_ = a.indptr.astype(np.int32)
-    lp.a_matrix_.index_ = a.indices.astype(np.int32)
-    lp.a_matrix_.value_ = np.ones(a.nnz)
-    h.passModel(lp)
+    from disk_cover.bounds import cover_lp
+
+    h = cover_lp(cover, upper=1.0, time_limit=time_limit)
     h.run()
     if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
         return None
