@@ -45,6 +45,7 @@ and the other instances' results are still written.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import sys
@@ -348,25 +349,13 @@ def write_results(rows: Sequence[Row], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     records = [asdict(r) for r in rows]
     atomic_write_text(out / "results.json", json.dumps(records, indent=1, allow_nan=False) + "\n")
-    buf = _CsvBuffer()
+    buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=COLUMNS)
     writer.writeheader()
     writer.writerows(records)
-    atomic_write_text(out / "results.csv", buf.text())
+    atomic_write_text(out / "results.csv", buf.getvalue())
     atomic_write_text(out / "results.md", markdown_table(rows))
     atomic_write_text(out / "summary.md", summary_markdown(rows))
-
-
-class _CsvBuffer:
-    def __init__(self) -> None:
-        self.parts: list[str] = []
-
-    def write(self, s: str) -> int:
-        self.parts.append(s)
-        return len(s)
-
-    def text(self) -> str:
-        return "".join(self.parts)
 
 
 def print_table(rows: Sequence[Row]) -> None:

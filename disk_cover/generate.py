@@ -95,6 +95,12 @@ def _expected_count(name: str, mean: float) -> None:
         )
 
 
+def _inside(points: NDArray[np.float64], region: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """(k,) which points lie in the region [xmin, ymin, xmax, ymax] (borders included)."""
+    inside = np.logical_and((points >= region[:2]).all(axis=1), (points <= region[2:]).all(axis=1))
+    return np.asarray(inside, dtype=bool)
+
+
 def _uniform(
     rng: np.random.Generator, count: int, region: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -119,7 +125,7 @@ def add_pairs(
         dist = rng.uniform(d2d_range[0], d2d_range[1], size=todo.size)
         ang = rng.uniform(0.0, 2.0 * np.pi, size=todo.size)
         cand = heads[todo] + np.column_stack([dist * np.cos(ang), dist * np.sin(ang)])
-        inside = (cand >= region[:2]).all(axis=1) & (cand <= region[2:]).all(axis=1)
+        inside = _inside(cand, region)
         partners[todo[inside]] = cand[inside]
         todo = todo[~inside]
     if todo.size:
@@ -219,7 +225,7 @@ def _thomas_points(
     counts: NDArray[np.int64] = np.asarray(rng.poisson(mean_offspring, size=parents.shape[0]))
     centres: NDArray[np.float64] = np.repeat(parents, counts, axis=0)
     pts: NDArray[np.float64] = centres + rng.normal(0.0, sigma, size=centres.shape)
-    inside = (pts >= reg[:2]).all(axis=1) & (pts <= reg[2:]).all(axis=1)
+    inside = _inside(pts, reg)
     return pts[inside]
 
 
@@ -294,7 +300,7 @@ def paper_setting(
         which = rng.integers(0, clusters, size=n_pairs)
         while todo.size:
             cand = centres[which[todo]] + rng.normal(0.0, sd, size=(todo.size, 2))
-            inside = (cand >= reg[:2]).all(axis=1) & (cand <= reg[2:]).all(axis=1)
+            inside = _inside(cand, reg)
             heads[todo[inside]] = cand[inside]
             todo = todo[~inside]
     else:
