@@ -26,6 +26,7 @@ import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import product
 from typing import Any
 
 from disk_cover.cli import ArgumentParser, run
@@ -141,7 +142,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--naive-time-limit", type=float, default=120.0)
     parser.add_argument("--naive-max-candidates", type=int, default=2_000_000)
     parser.add_argument("--modes", nargs="+", choices=["strict", "d2d"], default=["strict", "d2d"])
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seeds", "--seed", type=int, nargs="+", default=[1],
+                        help="instance seeds; each size and mode is solved once per seed")
     parser.add_argument("--backend", choices=["highs", "cbc"], default="highs")
     args = parser.parse_args(argv)
     for name in ("time_limit", "naive_time_limit"):
@@ -152,29 +154,32 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ParameterError("--sizes", args.sizes, "must be positive user counts")
 
     print(
-        f"HPPP, [0,2000]^2 m, R = {RADIUS:g} m, D2D pairs 10-50 m, seed {args.seed}, backend "
+        f"HPPP, [0,2000]^2 m, R = {RADIUS:g} m, D2D pairs 10-50 m, seeds {' '.join(map(str, args.seeds))}, backend "
         f"{args.backend}, time limit {args.time_limit:g} s (naive {args.naive_time_limit:g} s)\n"
     )
     header = (
-        "| n | mode | candidates (before -> after) | rows (before -> after) | rounds | optimum | bound "
+        "| n | seed | mode | candidates (before -> after) | rows (before -> after) | rounds | optimum | bound "
         "| gap | status | seconds | peak MB | naive candidates | naive optimum | naive status "
         "| naive seconds | naive peak MB | speed-up |"
     )
     print(header)
     print("|" + "|".join(["---"] * (header.count("|") - 1)) + "|")
-    for n in args.sizes:
-        naive_count = _naive_count(n, args.seed)
+    solved: dict[tuple[int, str], list[Row | str]] = {}
+    for n, seed in product(args.sizes, args.seeds):
+        naive_count = _naive_count(n, seed)
         for mode in args.modes:
             d2d = mode == "d2d"
-            fast = measure(n, args.seed, d2d, False, args.time_limit, args.backend)
+            fast = measure(n, seed, d2d, False, args.time_limit, args.backend)
+            solved.setdefault((n, mode), []).append(fast)
             if naive_count <= args.naive_max_candidates:
-                slow: Row | str = measure(n, args.seed, d2d, True, args.naive_time_limit, args.backend)
+                slow: Row | str = measure(n, seed, d2d, True, args.naive_time_limit, args.backend)
             else:
                 slow = f"not run: {naive_count:,} candidates"
             cells: list[str] = []
             if isinstance(fast, Row):
                 cells += [
                     str(fast.n),
+                    str(seed),
                     mode,
                     f"{fast.candidates:,} -> {fast.candidates_reduced:,}",
                     f"{fast.rows:,} -> {fast.rows_reduced:,}",
@@ -187,7 +192,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"{fast.peak_mb:.0f}",
                 ]
             else:
-                cells += [str(n), mode, fast] + ["-"] * 9
+                cells += [str(n), str(seed), mode, fast] + ["-"] * 9
             if isinstance(slow, Row):
                 speed = "-"
                 if isinstance(fast, Row) and fast.seconds > 0:
@@ -205,6 +210,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             else:
                 cells += [slow] + ["-"] * 5
             print("| " + " | ".join(cells) + " |", flush=True)
+    if len(args.seeds) > 1:
+        print("\nPer size and mode over the seeds (seconds of the runs proven optimal):\n")
+        for (n, mode), runs in solved.items():
+            rows = [r for r in runs if isinstance(r, Row)]
+            proven = sorted(r.seconds for r in rows if r.status == "OPTIMAL")
+            spread = f"{proven[0]:.2f}-{proven[-1]:.2f} s" if proven else "-"
+            print(f"- n ~ {n}, {mode}: OPTIMAL in {len(proven)} of {len(runs)} ({spread})")
     return 0
 
 

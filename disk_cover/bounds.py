@@ -270,7 +270,7 @@ def _row_cover(instance: Instance, rows: NDArray[np.int64], d2d: bool) -> sp.csc
     local = np.full(n_units, -1, dtype=np.int64)
     local[unit_of[rows]] = np.arange(rows.shape[0])
     row_of_member = local[unit_of[members]]
-    points = cand.exact_points(xy[members], radii[members])
+    points = cand.maximal_cell_points(xy[members], radii[members])
     bits = cand.coverage_bitsets(xy[members], radii[members], points, row_of_member, rows.shape[0], tol=DEFAULT_TOL)
     keep = cand.reduce_bitsets(bits, points)
     return cand.bits_to_matrix(bits[keep], rows.shape[0])

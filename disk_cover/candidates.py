@@ -11,6 +11,9 @@ the argument is in :func:`exact_candidates`.
 
 Reductions (sound for set cover: they never change the optimum)
 --------------------------------------------------------------
+* of the exact family only the *corners of maximal cells* are built
+  (:func:`maximal_cell_points`): a stop serving an inclusion-maximal set can sit at a corner
+  of that set's cell, which a walk around each circle finds without listing the cells;
 * a *dominated* column (a candidate whose covered set is contained in another candidate's)
   is removed: in any cover it can be swapped for the larger one;
 * an *implied* row (a user or D2D unit whose covering candidates include all those of another
@@ -42,6 +45,8 @@ __all__ = [
     "MAX_CANDIDATES",
     "Reduction",
     "circle_intersections",
+    "maximal_cell_points",
+    "count_intersecting_pairs",
     "count_linked_pairs",
     "coverage_matrix",
     "coverage_bitsets",
@@ -79,6 +84,40 @@ def count_linked_pairs(users: NDArray[np.float64], radii: NDArray[np.float64]) -
     return (both - users.shape[0]) // 2
 
 
+def _intersecting_pairs(
+    users: NDArray[np.float64], radii: NDArray[np.float64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """``(i, j, left, right)`` over every two users i < j with |r_i - r_j| <= ||w_i - w_j|| <=
+    r_i + r_j, w_i != w_j: the intersection points of their circles, ``left`` on the
+    counter-clockwise side of the direction from w_i to w_j and ``right`` on the other (equal
+    for a tangent pair). Pairs from one KD-tree query, points from closed formulas."""
+    empty = np.zeros((0, 2))
+    none = np.zeros(0, dtype=np.int64)
+    if users.shape[0] < 2:
+        return none, none, empty, empty
+    tree = cKDTree(users)
+    ij = tree.query_pairs(2.0 * float(radii.max()), output_type="ndarray")
+    if ij.shape[0] == 0:
+        return none, none, empty, empty
+    i, j = ij[:, 0].astype(np.int64), ij[:, 1].astype(np.int64)
+    delta = users[j] - users[i]
+    d = np.hypot(delta[:, 0], delta[:, 1])
+    ri, rj = radii[i], radii[j]
+    keep = (d > 0) & (d <= ri + rj) & (d >= np.abs(ri - rj))
+    i, j, delta, d, ri, rj = i[keep], j[keep], delta[keep], d[keep], ri[keep], rj[keep]
+    a = (d * d + ri * ri - rj * rj) / (2.0 * d)
+    h = np.sqrt(np.maximum(ri * ri - a * a, 0.0))
+    unit = delta / d[:, None]
+    base = users[i] + a[:, None] * unit
+    perp = np.column_stack([-unit[:, 1], unit[:, 0]]) * h[:, None]
+    return i, j, base + perp, base - perp
+
+
+def count_intersecting_pairs(users: NDArray[np.float64], radii: NDArray[np.float64]) -> int:
+    """The number of pairs whose circles meet (those :func:`circle_intersections` lists)."""
+    return int(_intersecting_pairs(users, radii)[0].shape[0])
+
+
 def circle_intersections(
     users: NDArray[np.float64], radii: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -87,30 +126,96 @@ def circle_intersections(
 
     Vectorised: the pairs come from one KD-tree query, the points from closed formulas
     (a tangent pair gives its touching point twice)."""
-    if users.shape[0] < 2:
-        return np.zeros((0, 2))
-    tree = cKDTree(users)
-    ij = tree.query_pairs(2.0 * float(radii.max()), output_type="ndarray")
-    if ij.shape[0] == 0:
-        return np.zeros((0, 2))
-    i, j = ij[:, 0], ij[:, 1]
-    delta = users[j] - users[i]
-    d = np.hypot(delta[:, 0], delta[:, 1])
-    ri, rj = radii[i], radii[j]
-    keep = (d > 0) & (d <= ri + rj) & (d >= np.abs(ri - rj))
-    i, delta, d, ri, rj = i[keep], delta[keep], d[keep], ri[keep], rj[keep]
-    a = (d * d + ri * ri - rj * rj) / (2.0 * d)
-    h = np.sqrt(np.maximum(ri * ri - a * a, 0.0))
-    unit = delta / d[:, None]
-    base = users[i] + a[:, None] * unit
-    perp = np.column_stack([-unit[:, 1], unit[:, 0]]) * h[:, None]
-    return np.vstack([base + perp, base - perp])
+    _, _, left, right = _intersecting_pairs(users, radii)
+    return np.vstack([left, right])
 
 
-def exact_points(users: NDArray[np.float64], radii: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The exact candidate family of the users given (see :func:`exact_candidates`).
+SWEEP_EPS = 1e-6
+"""Radians: events on a circle closer than this are taken as possibly in either order by
+:func:`maximal_cell_points` (its angles are exact to about 1e-8 rad even for nearly tangent
+circles, whose intersection points carry the square root of the rounding error)."""
 
-    Raises ParameterError when the count would exceed :data:`MAX_CANDIDATES`."""
+
+def maximal_cell_points(users: NDArray[np.float64], radii: NDArray[np.float64]) -> NDArray[np.float64]:
+    r"""The exact family thinned to the corners of the maximal cells: every user location,
+    and of the circle intersection points only the corners of cells K = D_u1 n ... n D_uk that
+    no other disk enters; (c, 2). Its set cover has the optimum of the whole family's.
+
+    Notes
+    -----
+    Exactness. A set S that one disk can cover is contained in a maximal one (no disk covers
+    S and one more user), and a stop serving a maximal S can be moved anywhere in its cell
+    K_S = intersection of the D_u, u in S, which no other disk meets. By the argument of
+    :func:`exact_candidates`, K_S is a whole disk D_u (then w_u serves S) or has a corner where
+    its boundary passes from a circle C_i to a circle C_j; only such corners are kept.
+
+    Finding them without listing cells. Walk each circle C_b = {||x - w_b|| = r_b}
+    counter-clockwise: every other circle that meets it gives two events, the point where
+    C_b enters that disk and the point where it leaves. An intersection point v of C_i and
+    C_j is the exit of D_j on one of them, its *incoming* circle, and the entry into the other
+    disk on the other, its *outgoing* circle. Walking the boundary of a cell K counter-
+    clockwise (K on the left), at each corner one arrives on the incoming circle and leaves on
+    the outgoing one, and along the outgoing circle the next event must be an exit (an entry
+    there would put one more disk on K's boundary, so K would not be maximal); that exit is
+    K's next corner. So each intersection point has a successor (the next event on its
+    outgoing circle) and is *valid* when that event is an exit, and the corners of maximal
+    cells are the points whose successors, followed around, are all valid. This is settled for
+    all points at once by pointer doubling (log2 of the number of points steps).
+
+    Rounding. Events closer than :data:`SWEEP_EPS` on a circle may be out of order: a point
+    with such an event is kept, is valid, and ends the walk of any point that reaches it, as
+    does a successor with such an event. Keeping more points is always safe.
+
+    On random users a few percent of the intersection points remain; the dominance tests
+    of :func:`reduce_bitsets` then work on those.
+    """
+    _check_family_size(users, radii)
+    i, j, left, right = _intersecting_pairs(users, radii)
+    p = i.shape[0]
+    if p == 0:
+        return users.copy()
+    # events: ``left`` leaves D_j on C_i and enters D_i on C_j, ``right`` the reverse
+    points = np.vstack([left, right])
+    circle = np.concatenate([i, j, i, j])
+    point = np.concatenate([np.arange(p), np.arange(p), p + np.arange(p), p + np.arange(p)])
+    leaving = np.concatenate([np.ones(p, bool), np.zeros(p, bool), np.zeros(p, bool), np.ones(p, bool)])
+    rel = points[point] - users[circle]
+    angle = np.arctan2(rel[:, 1], rel[:, 0])
+    # by circle, then angle (angle + pi < 7: one float key, exact to about 1e-9 rad)
+    order = np.argsort(circle * 8.0 + (angle + np.pi))
+    circle, point, leaving, angle = circle[order], point[order], leaving[order], angle[order]
+    e = circle.shape[0]
+    pos = np.arange(e)
+    head = np.r_[True, circle[1:] != circle[:-1]]
+    start = np.maximum.accumulate(np.where(head, pos, 0))
+    tail = np.r_[circle[1:] != circle[:-1], True]
+    end = np.minimum.accumulate(np.where(tail, pos, e)[::-1])[::-1]
+    after = np.where(pos == end, start, pos + 1)  # the next event on the same circle
+    before = np.where(pos == start, end, pos - 1)
+    two_pi = 2.0 * np.pi
+    gap_next = np.mod(angle[after] - angle, two_pi)
+    gap_prev = np.mod(angle - angle[before], two_pi)
+    lone = after == pos  # a circle met once (a tangent pair gives two events anyway)
+    tied = ((gap_next < SWEEP_EPS) | (gap_prev < SWEEP_EPS) | (gap_next > two_pi - SWEEP_EPS)) & ~lone
+    # per point: its entry event (on the outgoing circle) and whether any of its events is tied
+    entry_at = np.zeros(2 * p, dtype=np.int64)
+    entry_at[point[~leaving]] = pos[~leaving]
+    amb = np.zeros(2 * p, dtype=bool)
+    amb[point[tied]] = True
+    succ = after[entry_at]
+    valid = leaving[succ] | tied[succ] | amb
+    nxt = point[succ]
+    nxt[amb] = np.flatnonzero(amb)  # a tied point ends every walk that reaches it
+    ok = valid.copy()
+    steps = 1
+    while steps < 2 * p:
+        ok &= ok[nxt]
+        nxt = nxt[nxt]
+        steps *= 2
+    return np.vstack([users, points[ok]])
+
+
+def _check_family_size(users: NDArray[np.float64], radii: NDArray[np.float64]) -> None:
     estimate = users.shape[0] + 2 * count_linked_pairs(users, radii)
     if estimate > MAX_CANDIDATES:
         raise ParameterError(
@@ -119,6 +224,13 @@ def exact_points(users: NDArray[np.float64], radii: NDArray[np.float64]) -> NDAr
             f"about {estimate:,} exact candidates for {users.shape[0]:,} users "
             f"(limit {MAX_CANDIDATES:,}); use solve_milp's row generation",
         )
+
+
+def exact_points(users: NDArray[np.float64], radii: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The exact candidate family of the users given (see :func:`exact_candidates`).
+
+    Raises ParameterError when the count would exceed :data:`MAX_CANDIDATES`."""
+    _check_family_size(users, radii)
     return np.vstack([users, circle_intersections(users, radii)])
 
 

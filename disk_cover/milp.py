@@ -381,11 +381,17 @@ def _build(
     local = np.full(n_units, -1, dtype=np.int64)
     local[subset] = np.arange(subset.shape[0])
     row_of_user = local[unit_of[users]]
-    if family == "exact":
+    if family == "exact" and reduce:
+        # the corners of the maximal cells only (the first reduction), counted as the family
+        points = cand.maximal_cell_points(xy, radii)
+        n_family = xy.shape[0] + 2 * cand.count_intersecting_pairs(xy, radii)
+    elif family == "exact":
         points = cand.exact_points(xy, radii)
+        n_family = points.shape[0]
     else:
         assert grid is not None
         points = grid
+        n_family = points.shape[0]
     m = subset.shape[0]
     # a point representing each row in the plane: its first member
     rep = np.zeros((m, 2))
@@ -394,14 +400,14 @@ def _build(
         cover = cand.coverage_of(xy, radii, points, tol=DEFAULT_TOL)
         if m != users.shape[0]:
             cover = cand.unit_matrix(cover, row_of_user, m)
-        return _Model(points, cover, subset, points.shape[0], m, users.shape[0])
+        return _Model(points, cover, subset, n_family, m, users.shape[0])
     bits = cand.coverage_bitsets(xy, radii, points, row_of_user, m, tol=DEFAULT_TOL)
     keep = cand.reduce_bitsets(bits, points)
     cover = cand.bits_to_matrix(bits[keep], m)
     red = cand.reduce_cover(cover, points[keep], rep)
     cover = cover[red.rows][:, red.columns].tocsc()
     cover.sort_indices()
-    return _Model(points[keep][red.columns], cover, subset[red.rows], points.shape[0], m, users.shape[0])
+    return _Model(points[keep][red.columns], cover, subset[red.rows], n_family, m, users.shape[0])
 
 
 def _dense(bits: NDArray[np.uint64], m: int) -> NDArray[np.bool_]:
@@ -579,7 +585,7 @@ def _repair(
                 todo = np.where(far, partner[todo], todo)
         reps = todo[cand.thin_by_cells(users[todo], float(radii.min()) / 4.0)]
         xy, rr = users[reps], radii[reps]
-        points = cand.exact_points(xy, rr) if grid is None else grid
+        points = cand.maximal_cell_points(xy, rr) if grid is None else grid
         bits = cand.coverage_bitsets(xy, rr, points, np.arange(reps.shape[0]), reps.shape[0], tol=DEFAULT_TOL)
         keep = cand.reduce_bitsets(bits, points)
         chosen = _greedy(cand.bits_to_matrix(bits[keep], reps.shape[0]), np.zeros(reps.shape[0]))
@@ -637,7 +643,9 @@ def solve_milp(
     side ``ADD_CELL`` x r_min), repeat. Serving
     fewer units never needs more stops, so each subset optimum is a proven lower bound on the
     full problem, and the first subset solution that serves everyone is optimal for everyone.
-    Each round's model is reduced (dominated candidates, implied rows,
+    Each round's model is built from the corners of the maximal cells of its users' disks
+    (:func:`disk_cover.candidates.maximal_cell_points`, a subset of the exact family with the
+    same optimum; ``n_candidates`` counts the whole family) and reduced (dominated candidates, implied rows,
     :func:`disk_cover.candidates.reduce_cover`) and split into independent components
     (rows sharing no candidate), each solved alone; a component whose rows did not change
     keeps its proven solution. When the last round's optimum equals the bound, the grown

@@ -55,6 +55,62 @@ def test_far_and_nested_circles_give_no_intersection() -> None:
     assert np.allclose(pts[2:], [[100.0, 0.0], [100.0, 0.0]])
 
 
+def _covered_sets(users: np.ndarray, radii: np.ndarray, pts: np.ndarray) -> set[frozenset[int]]:
+    by_point = cand.coverage_of(users, radii, pts).T.tocsr()
+    return {frozenset(by_point.indices[by_point.indptr[k] : by_point.indptr[k + 1]].tolist()) for k in range(pts.shape[0])}
+
+
+def _maximal(sets: set[frozenset[int]]) -> set[frozenset[int]]:
+    return {a for a in sets if not any(a < b for b in sets)}
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10_000), kind=st.sampled_from(["uniform", "lattice", "varied"]), n=st.integers(2, 35))
+def test_maximal_cell_points_keep_every_maximal_set(seed: int, kind: str, n: int) -> None:
+    """Brute force: every inclusion-maximal covered set of the whole exact family is the set
+    of some kept point, on random users, on lattice users (many circles through one point,
+    tangent pairs) and with per-user radii; the kept points are members of the family."""
+    rng = np.random.default_rng(seed)
+    if kind == "lattice":
+        users = np.round(rng.uniform(0, 6, size=(n, 2))) * 100.0
+        radii = np.full(n, float(rng.choice([100.0, 150.0, 200.0, 250.0])))
+    else:
+        users = rng.uniform(0, 1000, size=(n, 2))
+        radii = rng.uniform(100, 400, size=n) if kind == "varied" else np.full(n, 300.0)
+    full = cand.exact_points(users, radii)
+    thin = cand.maximal_cell_points(users, radii)
+    assert np.array_equal(thin[:n], users)
+    family = {tuple(p) for p in full.tolist()}
+    assert all(tuple(p) in family for p in thin.tolist())
+    assert _maximal(_covered_sets(users, radii, full)) <= _covered_sets(users, radii, thin)
+
+
+def test_maximal_cell_points_thin_a_dense_family() -> None:
+    """On 600 random users well under half of the intersection points are cell corners, and
+    the set cover over them has the whole family's LP value (a check that the sets kept are
+    the ones that matter, not only a count)."""
+    from disk_cover.bounds import lp_value
+
+    rng = np.random.default_rng(3)
+    users = rng.uniform(0, 1500, size=(300, 2))
+    radii = np.full(300, 400.0)
+    full = cand.exact_points(users, radii)
+    thin = cand.maximal_cell_points(users, radii)
+    assert thin.shape[0] < 0.4 * full.shape[0]
+    a_full = cand.coverage_of(users, radii, full)
+    a_thin = cand.coverage_of(users, radii, thin)
+    assert lp_value(a_thin) == pytest.approx(lp_value(a_full), abs=1e-6)
+
+
+def test_maximal_cell_points_small_cases() -> None:
+    far = np.array([[0.0, 0.0], [1000.0, 0.0]])
+    assert cand.maximal_cell_points(far, np.full(2, 100.0)).shape == (2, 2)
+    lens = cand.maximal_cell_points(np.array([[0.0, 0.0], [100.0, 0.0]]), np.full(2, 100.0))
+    assert lens.shape == (4, 2) and np.allclose(np.sort(lens[2:, 1]), [-np.sqrt(7500.0), np.sqrt(7500.0)])
+    tangent = cand.maximal_cell_points(np.array([[0.0, 0.0], [200.0, 0.0]]), np.full(2, 100.0))
+    assert np.allclose(tangent[2:], [100.0, 0.0])
+
+
 def test_coverage_matrix_matches_distances() -> None:
     inst = random_instance(1)
     pts = cand.exact_candidates(inst)
@@ -96,6 +152,9 @@ def test_exact_refuses_too_many_candidates(monkeypatch: pytest.MonkeyPatch) -> N
     monkeypatch.setattr(cand, "MAX_CANDIDATES", 100)
     with pytest.raises(ParameterError, match="exact candidates"):
         cand.exact_candidates(random_instance(2, n=60))
+    inst = random_instance(2, n=60)
+    with pytest.raises(ParameterError, match="exact candidates"):
+        cand.maximal_cell_points(np.asarray(inst.users), np.asarray(inst.radii))
 
 
 @settings(max_examples=25, deadline=None)
