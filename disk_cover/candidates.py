@@ -46,7 +46,7 @@ __all__ = [
     "Reduction",
     "circle_intersections",
     "maximal_cell_points",
-    "count_intersecting_pairs",
+    "maximal_cells",
     "count_linked_pairs",
     "coverage_matrix",
     "coverage_bitsets",
@@ -113,11 +113,6 @@ def _intersecting_pairs(
     return i, j, base + perp, base - perp
 
 
-def count_intersecting_pairs(users: NDArray[np.float64], radii: NDArray[np.float64]) -> int:
-    """The number of pairs whose circles meet (those :func:`circle_intersections` lists)."""
-    return int(_intersecting_pairs(users, radii)[0].shape[0])
-
-
 def circle_intersections(
     users: NDArray[np.float64], radii: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -137,9 +132,15 @@ circles, whose intersection points carry the square root of the rounding error).
 
 
 def maximal_cell_points(users: NDArray[np.float64], radii: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The points of :func:`maximal_cells`."""
+    return maximal_cells(users, radii)[0]
+
+
+def maximal_cells(users: NDArray[np.float64], radii: NDArray[np.float64]) -> tuple[NDArray[np.float64], int]:
     r"""The exact family thinned to the corners of the maximal cells: every user location,
     and of the circle intersection points only the corners of cells K = D_u1 n ... n D_uk that
-    no other disk enters; (c, 2). Its set cover has the optimum of the whole family's.
+    no other disk enters, (c, 2); and the size of the whole family (users plus two points per
+    meeting pair of circles). Its set cover has the optimum of the whole family's.
 
     Notes
     -----
@@ -166,14 +167,14 @@ def maximal_cell_points(users: NDArray[np.float64], radii: NDArray[np.float64]) 
     with such an event is kept, is valid, and ends the walk of any point that reaches it, as
     does a successor with such an event. Keeping more points is always safe.
 
-    On random users a few percent of the intersection points remain; the dominance tests
+    On random users about a fifth of the intersection points remain; the dominance tests
     of :func:`reduce_bitsets` then work on those.
     """
     _check_family_size(users, radii)
     i, j, left, right = _intersecting_pairs(users, radii)
     p = i.shape[0]
     if p == 0:
-        return users.copy()
+        return users.copy(), users.shape[0]
     # events: ``left`` leaves D_j on C_i and enters D_i on C_j, ``right`` the reverse
     points = np.vstack([left, right])
     circle = np.concatenate([i, j, i, j])
@@ -195,8 +196,8 @@ def maximal_cell_points(users: NDArray[np.float64], radii: NDArray[np.float64]) 
     two_pi = 2.0 * np.pi
     gap_next = np.mod(angle[after] - angle, two_pi)
     gap_prev = np.mod(angle - angle[before], two_pi)
-    lone = after == pos  # a circle met once (a tangent pair gives two events anyway)
-    tied = ((gap_next < SWEEP_EPS) | (gap_prev < SWEEP_EPS) | (gap_next > two_pi - SWEEP_EPS)) & ~lone
+    # (every circle has at least two events: a meeting pair gives two on each of its circles)
+    tied = (gap_next < SWEEP_EPS) | (gap_prev < SWEEP_EPS) | (gap_next > two_pi - SWEEP_EPS)
     # per point: its entry event (on the outgoing circle) and whether any of its events is tied
     entry_at = np.zeros(2 * p, dtype=np.int64)
     entry_at[point[~leaving]] = pos[~leaving]
@@ -212,7 +213,7 @@ def maximal_cell_points(users: NDArray[np.float64], radii: NDArray[np.float64]) 
         ok &= ok[nxt]
         nxt = nxt[nxt]
         steps *= 2
-    return np.vstack([users, points[ok]])
+    return np.vstack([users, points[ok]]), users.shape[0] + 2 * p
 
 
 def _check_family_size(users: NDArray[np.float64], radii: NDArray[np.float64]) -> None:

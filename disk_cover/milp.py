@@ -383,8 +383,7 @@ def _build(
     row_of_user = local[unit_of[users]]
     if family == "exact" and reduce:
         # the corners of the maximal cells only (the first reduction), counted as the family
-        points = cand.maximal_cell_points(xy, radii)
-        n_family = xy.shape[0] + 2 * cand.count_intersecting_pairs(xy, radii)
+        points, n_family = cand.maximal_cells(xy, radii)
     elif family == "exact":
         points = cand.exact_points(xy, radii)
         n_family = points.shape[0]

@@ -78,7 +78,8 @@ def test_maximal_cell_points_keep_every_maximal_set(seed: int, kind: str, n: int
         users = rng.uniform(0, 1000, size=(n, 2))
         radii = rng.uniform(100, 400, size=n) if kind == "varied" else np.full(n, 300.0)
     full = cand.exact_points(users, radii)
-    thin = cand.maximal_cell_points(users, radii)
+    thin, family_size = cand.maximal_cells(users, radii)
+    assert family_size == full.shape[0]
     assert np.array_equal(thin[:n], users)
     family = {tuple(p) for p in full.tolist()}
     assert all(tuple(p) in family for p in thin.tolist())
