@@ -267,9 +267,7 @@ def _row_cover(instance: Instance, rows: NDArray[np.int64], d2d: bool) -> sp.csc
     radii = np.asarray(instance.radii)
     unit_of, n_units = cand.units(instance, d2d)
     members = _with_partners(instance, rows, d2d)
-    local = np.full(n_units, -1, dtype=np.int64)
-    local[unit_of[rows]] = np.arange(rows.shape[0])
-    row_of_member = local[unit_of[members]]
+    row_of_member = cand.row_of_users(unit_of, n_units, unit_of[rows], members)
     points = cand.maximal_cell_points(xy[members], radii[members])
     bits = cand.coverage_bitsets(xy[members], radii[members], points, row_of_member, rows.shape[0], tol=DEFAULT_TOL)
     keep = cand.reduce_bitsets(bits, points)

@@ -60,6 +60,7 @@ __all__ = [
     "grid_size",
     "thin_by_cells",
     "reduce_cover",
+    "row_of_users",
     "unit_matrix",
     "units",
     "user_components",
@@ -421,6 +422,16 @@ def units(instance: Instance, d2d: bool) -> tuple[NDArray[np.int64], int]:
     head = np.where(partner >= 0, np.minimum(np.arange(n), partner), np.arange(n))
     heads, unit_of = np.unique(head, return_inverse=True)
     return unit_of.astype(np.int64), int(heads.shape[0])
+
+
+def row_of_users(
+    unit_of: NDArray[np.int64], n_units: int, rows: NDArray[np.int64], users: NDArray[np.int64]
+) -> NDArray[np.int64]:
+    """Per user in ``users``: the position of its unit in ``rows`` (unit ids, each once), -1
+    where its unit is not among them."""
+    local = np.full(n_units, -1, dtype=np.int64)
+    local[rows] = np.arange(rows.shape[0])
+    return local[unit_of[users]]
 
 
 def unit_matrix(cover: sp.csc_matrix, unit_of: NDArray[np.int64], n_units: int) -> sp.csc_matrix:

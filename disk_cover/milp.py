@@ -378,9 +378,7 @@ def _build(
     users = _members(unit_of, subset, n_units)
     xy = np.asarray(instance.users)[users]
     radii = np.asarray(instance.radii)[users]
-    local = np.full(n_units, -1, dtype=np.int64)
-    local[subset] = np.arange(subset.shape[0])
-    row_of_user = local[unit_of[users]]
+    row_of_user = cand.row_of_users(unit_of, n_units, subset, users)
     if family == "exact" and reduce:
         # the corners of the maximal cells only (the first reduction), counted as the family
         points, n_family = cand.maximal_cells(xy, radii)
@@ -433,9 +431,7 @@ def _swap_repair(
     subset (the last optimum bounds the new one from below), found without a MILP. Loops run
     over the stops and their pairs (tens to a few hundred), each step vectorised."""
     users = _members(unit_of, subset, n_units)
-    local = np.full(n_units, -1, dtype=np.int64)
-    local[subset] = np.arange(subset.shape[0])
-    rows = local[unit_of[users]]
+    rows = cand.row_of_users(unit_of, n_units, subset, users)
     xy = np.asarray(instance.users)[users]
     radii = np.asarray(instance.radii)[users]
     m = subset.shape[0]
@@ -492,9 +488,7 @@ def _neighbourhood_repair(
     xy = np.asarray(instance.users)[users]
     radii = np.asarray(instance.radii)[users]
     r_max = float(radii.max())
-    local = np.full(n_units, -1, dtype=np.int64)
-    local[model.rows] = np.arange(model.rows.shape[0])
-    row_of = local[unit_of[users]]  # the user's reduced row, -1 for rows the reduction dropped
+    row_of = cand.row_of_users(unit_of, n_units, model.rows, users)  # -1: a row the reduction dropped
     in_model = row_of >= 0
 
     def rows_served(by: NDArray[np.float64]) -> NDArray[np.bool_]:
