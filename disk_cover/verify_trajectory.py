@@ -8,7 +8,12 @@ The trajectory is the polyline o -> q_1 -> ... -> q_m (-> o when closed).
 fly-by  user n is served when some leg [a, b] passes within r_n of w_n:
             min_legs  || w_n - (a + clip(<w_n - a, b - a> / ||b - a||^2, 0, 1) (b - a)) ||
             <= r_n + tol,
-        computed for all users and legs at once (in blocks of users, numpy).
+        computed for all users and legs at once (in blocks of users, numpy). When users x legs
+        exceeds ``SAMPLED_ABOVE`` a filter decides most users first, exactly: with the legs
+        sampled at spacing at most h (both ends included), the distance d_s of w_n to the
+        nearest sample satisfies  d_s - h/2 <= min_legs distance <= d_s, so a user with
+        d_s <= r_n + tol - eps is served and one with d_s - h/2 > r_n + tol + eps is not
+        (eps covers rounding); only the users between get the formula above.
 hover   user n is served when some stop q_m is within r_n: :func:`disk_cover.verify`.
 
 In d2d mode a user is also served when its D2D partner is (the paper's strategy 1).
@@ -20,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
 
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance
@@ -29,6 +35,14 @@ __all__ = ["TrajectoryCheck", "check_trajectory", "SERVICES"]
 
 SERVICES = ("hover", "flyby")
 _BLOCK = 4096
+SAMPLED_ABOVE = 1 << 22
+"""Users x legs above which the sampled filter decides most users (module doc)."""
+SPACING_SHARE = 0.05
+MAX_SAMPLES = 20_000
+"""The filter's spacing h: ``SPACING_SHARE`` of the smallest reach, but at least the length
+over ``MAX_SAMPLES`` (denser samples make the tree's queries slow: on 10^6 users, 200 000
+samples took 28 s against 1.6 s for all legs), and at least ``MIN_SPACING``."""
+MIN_SPACING = 1e-3
 
 
 @dataclass(frozen=True)
@@ -70,6 +84,27 @@ def _leg_distance(
     return out
 
 
+def _served_by_legs(
+    users: NDArray[np.float64], reach: NDArray[np.float64], verts: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """(n,) whether each user is within ``reach`` (r_n + tol) of the polyline ``verts``."""
+    a, b = verts[:-1], verts[1:]
+    if users.shape[0] * a.shape[0] <= SAMPLED_ABOVE:
+        return _leg_distance(users, a, b) <= reach
+    lengths = np.sqrt(((b - a) ** 2).sum(axis=1))
+    h = max(SPACING_SHARE * float(reach.min()), float(lengths.sum()) / MAX_SAMPLES, MIN_SPACING)
+    k = np.ceil(lengths / h).astype(np.int64) + 1  # samples per leg, spacing <= h
+    leg = np.repeat(np.arange(a.shape[0]), k)
+    t = (np.arange(leg.size) - np.repeat(np.cumsum(k) - k, k)) / np.repeat(k - 1, k).clip(1)
+    samples = a[leg] + t[:, None] * (b - a)[leg]
+    eps = 1e-9 * max(1.0, float(np.abs(verts).max()), float(np.abs(users).max()))
+    d_s, _ = cKDTree(samples).query(users, distance_upper_bound=float(reach.max()) + h + eps)
+    served = d_s <= reach - eps
+    unsure = np.nonzero(~served & (d_s - h / 2 <= reach + eps))[0]
+    served[unsure] = _leg_distance(users[unsure], a, b) <= reach[unsure]
+    return served
+
+
 def check_trajectory(
     instance: Instance,
     points: ArrayLike,
@@ -91,11 +126,11 @@ def check_trajectory(
     if service == "hover":
         served = verify(instance, pts, d2d=d2d, tol=tol).served.copy()
     else:
+        reach = instance.radii + tol
         if verts.shape[0] < 2:
-            dist = np.sqrt(((instance.users - o) ** 2).sum(axis=1))
+            served = np.sqrt(((instance.users - o) ** 2).sum(axis=1)) <= reach
         else:
-            dist = _leg_distance(instance.users, verts[:-1], verts[1:])
-        served = dist <= instance.radii + tol
+            served = _served_by_legs(instance.users, reach, verts)
         if d2d and instance.pairs.shape[0]:
             partner = instance.partner
             has = partner >= 0

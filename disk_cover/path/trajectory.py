@@ -103,23 +103,34 @@ BOUND_NODES = 200
 same instance gives the same bound; about 1-10 s per instance of ``data/``)."""
 LATE_NODES = 20
 """The node budget when the time limit is used up by the search: a bound is still proven."""
+LATE_SHARE = 0.05
+LATE_SECONDS = 1.0
+"""Under a time limit the branch-and-bound gets at least ``LATE_SHARE`` of it plus
+``LATE_SECONDS``, even when the search used the limit up (then for at most ``LATE_NODES``
+nodes), so the call ends within about that much past the limit."""
+BOUND_SHARE = 0.15
+"""At coreset scale (``coreset_above``) the growth of the coreset must end by this share of
+the time limit before it, leaving the branch-and-bound its time (at 10^6 users its 200 nodes
+on a coreset of about 3 500 users take about 16-22 s; without the reserve a growth that
+overran the limit left the bound only its late nodes, 88 s against a 60 s limit)."""
 FILL_SHARE = 0.95
 """With ``fill_time``: the share of the time limit the search may fill (the rest is left
 to the bound and the checks)."""
 
 
 def _branch_and_bound(
-    targets: Targets, length: float, *, closed: bool, deadline: float, nodes: int
+    targets: Targets, length: float, *, closed: bool, deadline: float, nodes: int, late: float
 ) -> ExactTrajectory | None:
     """The proven bound (and, when it finds one, a shorter trajectory) of the branch-and-bound
     over visiting orders, :func:`disk_cover.path.length_bounds.exact_trajectory`, started with
     the search's ``length`` as incumbent. Its bound is re-derived from its certificate by
     ``check_length_bound`` before it returns. None when ``nodes`` is 0. When the search used
-    up the time limit, the bound still comes, from at most ``LATE_NODES`` nodes."""
+    up the time limit, the bound still comes, from at most ``LATE_NODES`` nodes in at most
+    ``late`` seconds (at least the root's bound)."""
     if nodes == 0:
         return None
     left = deadline - time.monotonic()
-    limit = None if math.isinf(left) or left <= 0 else left
+    limit = None if math.isinf(left) else max(left, late)
     return exact_trajectory(
         targets.origin, targets.centres, targets.radii, groups=targets.group, closed=closed,
         time_limit=limit, node_limit=nodes if left > 0 else min(nodes, LATE_NODES),
@@ -237,8 +248,9 @@ def shortest_trajectory(
     targets = targets_of(instance, d2d)
     if coreset_above is not None and instance.n > coreset_above:
         # at scale (disk_cover.path.coreset); a bound of the coreset's targets bounds all
+        grow_by = deadline if time_limit is None else deadline - BOUND_SHARE * time_limit
         grown = grow_route(instance, targets, service=service, d2d=d2d, closed=closed,
-                           seed=int(seed), kicks=kicks, deadline=deadline)  # fmt: skip
+                           seed=int(seed), kicks=kicks, deadline=grow_by)  # fmt: skip
         route, targets = grown.route, grown.targets
     else:
         fill = t0 + FILL_SHARE * time_limit if fill_time and time_limit is not None else None
@@ -256,7 +268,9 @@ def shortest_trajectory(
     else:
         points = hover_stops(targets, verts)
     length = _checked(instance, points, service, d2d, closed)
-    exact = _branch_and_bound(targets, length, closed=closed, deadline=deadline, nodes=bound_nodes)
+    late = 0.0 if time_limit is None else LATE_SHARE * time_limit + LATE_SECONDS
+    exact = _branch_and_bound(targets, length, closed=closed, deadline=deadline,
+                              nodes=bound_nodes, late=late)  # fmt: skip
     bound, method = None, ""
     if exact is not None:
         if exact.points is not None and exact.length is not None and exact.length < length:
