@@ -39,7 +39,7 @@ from disk_cover.path.cetsp.geometry import route_length
 from disk_cover.path.cetsp.moves import relocate
 from disk_cover.path.cetsp.starts import hitting_visits
 from disk_cover.path.cetsp.steps import Steps
-from disk_cover.path.cetsp.strips import strip_visits
+from disk_cover.path.cetsp.strips import sweep_starts
 from disk_cover.path.targets import Targets
 
 __all__ = ["Route", "search_route"]
@@ -235,9 +235,6 @@ def _filling(fill_until: float | None, stale: int) -> bool:
 FILL_PATIENCE = 10
 POOL = 8
 """Routes kept for the crossovers of the filling phase (the shortest, one per start)."""
-STRIP_ANGLES = (0.0, 0.5 * np.pi, np.pi, 1.5 * np.pi)
-"""Directions of the sweep starts (the stabbing runs from the side the normal points
-away from, so opposite directions place the lines differently)."""
 SWEEP_SHARE = 0.2
 """At most this share of the time to ``fill_until`` goes to the sweep starts' climbs."""
 
@@ -250,17 +247,16 @@ def _sweeps(
     deadline: float,
     fill_until: float,
 ) -> tuple[IntArray, FloatArray, float]:
-    """The shortest of ``first`` and the climbed sweep starts (:mod:`.strips`, one per
-    direction of ``STRIP_ANGLES``), within ``SWEEP_SHARE`` of the time left: on fields of
-    equal disks (Mennell's bubbles sets) a sweep is the route the kicks cannot reach."""
+    """The shortest of ``first`` and the climbed sweep starts (:mod:`.strips`, rings and
+    strips in the order of ``SWEEP_STARTS``), within ``SWEEP_SHARE`` of the time left: on
+    fields of equal disks (Mennell's bubbles sets) a sweep is the route the kicks cannot reach."""
     now = time.monotonic()
     end = min(deadline, now + SWEEP_SHARE * max(fill_until - now, 0.0))
     best = first
-    for i, theta in enumerate(STRIP_ANGLES):
+    for i, (disks, pts) in enumerate(sweep_starts(s.t, keep)):
         if time.monotonic() >= end:
             break
         s.counts["sweep_starts"] = s.counts.get("sweep_starts", 0) + 1
-        disks, pts = strip_visits(s.t, keep, theta)
         perm = s.order(pts, seed + 7919 * i)
         cand = s.climb(*s.settle(disks[perm], pts[perm]), seed, end)
         if cand[2] < best[2] * (1 - 1e-9):

@@ -7,9 +7,10 @@ import time
 import numpy as np
 import pytest
 
-from disk_cover.path.cetsp.geometry import polyline
-from disk_cover.path.cetsp.search import STRIP_ANGLES, search_route
-from disk_cover.path.cetsp.strips import strip_visits
+from disk_cover.path.cetsp.geometry import polyline, route_length
+from disk_cover.path.cetsp.search import search_route
+from disk_cover.path.cetsp.steps import Steps
+from disk_cover.path.cetsp.strips import SWEEP_STARTS, ring_visits, strip_visits, sweep_starts
 from disk_cover.path.targets import Targets
 
 
@@ -54,12 +55,12 @@ def test_every_point_lies_in_its_disk_on_one_of_few_lines(seed: int) -> None:
 
 def test_the_filled_search_climbs_every_sweep_and_serves_every_disk() -> None:
     # a 4 x 12 field of radius-1 disks at pitch 1, the origin off its corner: with the time
-    # filled, each sweep direction is climbed (within its share of the time) before the kicks
+    # filled, each sweep start (rings and strips) is climbed (within its share of the time) before the kicks
     xs, ys = np.meshgrid(np.arange(12) * 1.0, np.arange(4) * 1.0)
     c = np.column_stack([xs.ravel(), ys.ravel()])
     t = _targets(c, np.ones(c.shape[0]))
     route = search_route(t, closed=True, seed=0, kicks=4, fill_until=time.monotonic() + 20.0)
-    assert route.stats["sweep_starts"] == len(STRIP_ANGLES)
+    assert route.stats["sweep_starts"] == len(SWEEP_STARTS)
     verts = polyline(t.origin, route.points, True)
     a, b = verts[:-1], verts[1:]
     ab = b - a
@@ -73,3 +74,54 @@ def test_the_filled_search_climbs_every_sweep_and_serves_every_disk() -> None:
     # no sweep on this field is longer than 2 x 12 + 2 x 2 (two lines and their ends) + the
     # origin's detour, and the search returns at most the shortest climbed sweep
     assert route.length <= 2 * 11 + 2 * 2 + 2 * np.hypot(3, 3) + 1e-6
+
+
+def _holed_field() -> tuple[np.ndarray, np.ndarray]:
+    # radius-10 disks on a 13 x 13 grid of pitch 10 about the origin, without the 5 x 5
+    # block around it (a square hole around the depot, as in Mennell's bubbles sets)
+    i, j = np.meshgrid(np.arange(-6, 7), np.arange(-6, 7))
+    hole = (np.abs(i) <= 2) & (np.abs(j) <= 2)
+    c = 10.0 * np.column_stack([i[~hole], j[~hole]]).astype(np.float64)
+    return c, np.full(c.shape[0], 10.0)
+
+
+@pytest.mark.parametrize(("inward", "levels"), [(False, [40.0, 70.0]), (True, [20.0, 50.0])])
+def test_rings_are_nested_rectangles_stabbed_per_sector(inward: bool, levels: list[float]) -> None:
+    # rows 30..60 above the hole: from the inside out a line at 40 meets the rows 30, 40, 50
+    # and one at 70 the row 60; from the outside in, 50 (rows 60, 50, 40) and 20 (row 30)
+    c, r = _holed_field()
+    keep = np.arange(c.shape[0], dtype=np.int64)
+    disks, pts = ring_visits(_targets(c, r), keep, inward=inward)
+    assert sorted(disks.tolist()) == keep.tolist()
+    assert np.all(np.linalg.norm(pts - c[disks], axis=1) <= r[disks] + 1e-9)
+    u = c[disks]
+    top = (u[:, 1] >= np.abs(u[:, 0])) & (u[:, 1] > 0)
+    right = u[:, 0] > np.abs(u[:, 1])
+    assert sorted(set(np.round(pts[top, 1], 9).tolist())) == levels
+    assert sorted(set(np.round(pts[right, 0], 9).tolist())) == levels
+    assert np.allclose(pts[top, 0], u[top, 0])  # moved along the sector's normal only
+    # by symmetry the bottom and left sectors mirror them
+    bottom = (-u[:, 1] >= np.abs(u[:, 0])) & (u[:, 1] < 0)
+    assert sorted(set(np.round(-pts[bottom, 1], 9).tolist())) == levels
+
+
+def test_on_a_holed_field_a_ring_settles_shorter_than_every_strip() -> None:
+    # around the hole two nested squares serve every disk, while parallel lines must cross
+    # the hole or turn around it: the settled ring route is the shortest of the starts
+    c, r = _holed_field()
+    t = _targets(c, r)
+    steps = Steps(t, True, {})
+    keep = np.arange(c.shape[0], dtype=np.int64)
+    lengths = {}
+    for i, (disks, pts) in enumerate(sweep_starts(t, keep)):
+        perm = steps.order(pts, 0)
+        got = steps.settle(disks[perm], pts[perm])
+        assert got is not None
+        lengths[i] = route_length(t.origin, got[1], True)
+    rings = [lengths[i] for i, (kind, _) in enumerate(SWEEP_STARTS) if kind == "ring"]
+    strips = [lengths[i] for i, (kind, _) in enumerate(SWEEP_STARTS) if kind == "strip"]
+    assert len(rings) == 2 and len(strips) == 4
+    assert min(rings) < min(strips)
+    # the two squares x, y = +-40 and +-70 (inside out) are 8 x 80 + 8 x 140 long; the
+    # route joins them and reaches the depot, so it is not much longer
+    assert min(rings) <= 8 * 80 + 8 * 140 + 2 * 40 + 60
