@@ -39,7 +39,7 @@ from disk_cover.path.cetsp.geometry import route_length
 from disk_cover.path.cetsp.moves import relocate
 from disk_cover.path.cetsp.starts import hitting_visits
 from disk_cover.path.cetsp.steps import Steps
-from disk_cover.path.cetsp.strips import sweep_starts
+from disk_cover.path.cetsp.strips import pick_sweep, sweep_starts
 from disk_cover.path.targets import Targets
 
 __all__ = ["Route", "search_route"]
@@ -247,22 +247,25 @@ def _sweeps(
     deadline: float,
     fill_until: float,
 ) -> tuple[IntArray, FloatArray, float]:
-    """The shortest of ``first`` and the climbed sweep starts (:mod:`.strips`, rings and
-    strips in the order of ``SWEEP_STARTS``), within ``SWEEP_SHARE`` of the time left: on
-    fields of equal disks (Mennell's bubbles sets) a sweep is the route the kicks cannot reach."""
+    """The shortest of ``first`` and the climbed strip starts, unless the shortest climbed
+    ring is shorter than that by more than ``RING_MARGIN`` (:func:`.strips.pick_sweep`; the
+    starts of :mod:`.strips` in the order of ``SWEEP_STARTS``, within ``SWEEP_SHARE`` of the
+    time left): on fields of equal disks (Mennell's bubbles sets) a sweep is the route the
+    kicks cannot reach."""
     now = time.monotonic()
     end = min(deadline, now + SWEEP_SHARE * max(fill_until - now, 0.0))
-    best = first
-    for i, (disks, pts) in enumerate(sweep_starts(s.t, keep)):
+    climbed: list[tuple[IntArray, FloatArray, float]] = []
+    for key, disks, pts in sweep_starts(s.t, keep):
         if time.monotonic() >= end:
             break
         s.counts["sweep_starts"] = s.counts.get("sweep_starts", 0) + 1
-        perm = s.order(pts, seed + 7919 * i)
-        cand = s.climb(*s.settle(disks[perm], pts[perm]), seed, end)
-        if cand[2] < best[2] * (1 - 1e-9):
-            best = cand
-            s.counts["best_sweep"] = i + 1
-    return best
+        perm = s.order(pts, seed + 7919 * key)
+        climbed.append(s.climb(*s.settle(disks[perm], pts[perm]), seed, end))
+    won = pick_sweep(first[2], [c[2] for c in climbed])
+    if won < 0:
+        return first
+    s.counts["best_sweep"] = won + 1
+    return climbed[won]
 
 
 def _begin(

@@ -34,14 +34,21 @@ starts from decides where the slack of a sector lies (which is why both are trie
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 from disk_cover.path.targets import Targets
 
-__all__ = ["SWEEP_STARTS", "ring_visits", "strip_visits", "sweep_starts"]
+__all__ = [
+    "RING_MARGIN",
+    "SWEEP_STARTS",
+    "pick_sweep",
+    "ring_visits",
+    "strip_visits",
+    "sweep_starts",
+]
 
 
 def _stab(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -109,27 +116,50 @@ def ring_visits(
     return keep.astype(np.int64), pts
 
 
-SWEEP_STARTS: tuple[tuple[str, float], ...] = (
-    ("ring", 0.0),
-    ("ring", 1.0),
-    ("strip", 0.0),
-    ("strip", 0.5 * np.pi),
-    ("strip", np.pi),
-    ("strip", 1.5 * np.pi),
+SWEEP_STARTS: tuple[tuple[str, float, int], ...] = (
+    ("ring", 0.0, 4),
+    ("ring", 1.0, 5),
+    ("strip", 0.0, 0),
+    ("strip", 0.5 * np.pi, 1),
+    ("strip", np.pi, 2),
+    ("strip", 1.5 * np.pi, 3),
 )
-"""The sweep starts in the order they are tried: rings stabbed from the inside out and
-from the outside in, then parallel strips of directions 0, 90, 180 and 270 degrees (the
-stabbing runs from the side the normal points away from, so opposite directions place the
-lines differently)."""
+"""The sweep starts in the order they are tried, (kind, parameter, key): rings stabbed
+from the inside out and from the outside in, then parallel strips of directions 0, 90, 180
+and 270 degrees (the stabbing runs from the side the normal points away from, so opposite
+directions place the lines differently). The key seeds the start's LKH run (the strips
+keep the keys 0-3 they had before the rings were added, so their routes are unchanged)."""
 
 
 def sweep_starts(
     t: Targets, keep: NDArray[np.int64]
-) -> Iterator[tuple[NDArray[np.int64], NDArray[np.float64]]]:
-    """The (disks, points) of each start of ``SWEEP_STARTS``, built lazily (a caller out of
-    time stops drawing)."""
-    for kind, value in SWEEP_STARTS:
+) -> Iterator[tuple[int, NDArray[np.int64], NDArray[np.float64]]]:
+    """The (key, disks, points) of each start of ``SWEEP_STARTS``, built lazily (a caller
+    out of time stops drawing)."""
+    for kind, value, key in SWEEP_STARTS:
         if kind == "ring":
-            yield ring_visits(t, keep, inward=bool(value))
+            yield (key, *ring_visits(t, keep, inward=bool(value)))
         else:
-            yield strip_visits(t, keep, value)
+            yield (key, *strip_visits(t, keep, value))
+
+
+RING_MARGIN = 0.01
+"""A ring replaces the shortest of the first start and the strips only when its climb is
+this much shorter: a ring 0.8 % shorter than the first start led concentricCircles5's kicks
+to 641.0 instead of 636.2, one 0.4 % shorter bubbles7's to 1615.2 instead of about 1610."""
+
+
+def pick_sweep(first: float, climbed: Sequence[float], margin: float = RING_MARGIN) -> int:
+    """The index in ``climbed`` (the climbed lengths of the first starts of
+    ``SWEEP_STARTS``, in order) of the route the search goes on from, or -1 for the first
+    start (of length ``first``): the shortest of the first start and the strips, unless the
+    shortest ring is shorter than that by more than ``margin``. Ties keep the earlier."""
+    best, won = first, -1
+    ring, ring_won = float("inf"), -1
+    for i, length in enumerate(climbed):
+        if SWEEP_STARTS[i][0] == "ring":
+            if length < ring * (1 - 1e-9):
+                ring, ring_won = length, i
+        elif length < best * (1 - 1e-9):
+            best, won = length, i
+    return ring_won if ring < best * (1 - margin) else won

@@ -10,7 +10,14 @@ import pytest
 from disk_cover.path.cetsp.geometry import polyline, route_length
 from disk_cover.path.cetsp.search import search_route
 from disk_cover.path.cetsp.steps import Steps
-from disk_cover.path.cetsp.strips import SWEEP_STARTS, ring_visits, strip_visits, sweep_starts
+from disk_cover.path.cetsp.strips import (
+    RING_MARGIN,
+    SWEEP_STARTS,
+    pick_sweep,
+    ring_visits,
+    strip_visits,
+    sweep_starts,
+)
 from disk_cover.path.targets import Targets
 
 
@@ -113,15 +120,40 @@ def test_on_a_holed_field_a_ring_settles_shorter_than_every_strip() -> None:
     steps = Steps(t, True, {})
     keep = np.arange(c.shape[0], dtype=np.int64)
     lengths = {}
-    for i, (disks, pts) in enumerate(sweep_starts(t, keep)):
+    for i, (_, disks, pts) in enumerate(sweep_starts(t, keep)):
         perm = steps.order(pts, 0)
         got = steps.settle(disks[perm], pts[perm])
         assert got is not None
         lengths[i] = route_length(t.origin, got[1], True)
-    rings = [lengths[i] for i, (kind, _) in enumerate(SWEEP_STARTS) if kind == "ring"]
-    strips = [lengths[i] for i, (kind, _) in enumerate(SWEEP_STARTS) if kind == "strip"]
+    rings = [lengths[i] for i, (kind, _, _) in enumerate(SWEEP_STARTS) if kind == "ring"]
+    strips = [lengths[i] for i, (kind, _, _) in enumerate(SWEEP_STARTS) if kind == "strip"]
     assert len(rings) == 2 and len(strips) == 4
     assert min(rings) < min(strips)
     # the two squares x, y = +-40 and +-70 (inside out) are 8 x 80 + 8 x 140 long; the
     # route joins them and reaches the depot, so it is not much longer
     assert min(rings) <= 8 * 80 + 8 * 140 + 2 * 40 + 60
+
+
+def test_a_ring_replaces_the_first_and_the_strips_only_when_clearly_shorter() -> None:
+    kinds = [kind for kind, _, _ in SWEEP_STARTS]
+    ring = [i for i, k in enumerate(kinds) if k == "ring"]
+    strip = [i for i, k in enumerate(kinds) if k == "strip"]
+
+    def lengths(ring_length: float, strip_length: float) -> list[float]:
+        out = [200.0] * len(kinds)
+        out[ring[1]], out[strip[2]] = ring_length, strip_length
+        return out
+
+    # the shortest strip beats the first start: it wins however little shorter it is
+    assert pick_sweep(100.0, lengths(150.0, 99.9)) == strip[2]
+    assert pick_sweep(100.0, lengths(150.0, 100.0)) == -1  # a tie keeps the first start
+    # a ring must beat the shortest of them by more than RING_MARGIN
+    assert pick_sweep(100.0, lengths(99.9 * (1 - RING_MARGIN) - 0.01, 99.9)) == ring[1]
+    assert pick_sweep(100.0, lengths(99.9 * (1 - RING_MARGIN) + 0.01, 99.9)) == strip[2]
+    assert pick_sweep(100.0, lengths(99.5, 150.0), margin=0.01) == -1
+    assert pick_sweep(100.0, lengths(98.9, 150.0), margin=0.01) == ring[1]
+    # only the climbs that ran (the time may stop the list early): the rings run first, so
+    # that a loaded machine still climbs them
+    assert kinds[:2] == ["ring", "ring"]
+    assert pick_sweep(100.0, [90.0]) == 0
+    assert pick_sweep(100.0, []) == -1
