@@ -146,12 +146,13 @@ def sweep_starts(
 RING_MARGIN = 0.01
 """A ring replaces the shortest of the first start and the strips only when its climb is
 this much shorter: a ring 0.8 % shorter than the first start led concentricCircles5's kicks
-to 641.0 instead of 636.2, one 0.4 % shorter bubbles7's to 1615.2 instead of about 1610."""
+to 641.0 instead of 636.2; on bubbles7 (a ring 0.4 % shorter) the 60 s run ended at 1615.2
+that way and at 1606.9 with the margin (notes/2026-12-15-cetsp-bubbles.md)."""
 
 
 def pick_sweep(first: float, climbed: Sequence[float], margin: float = RING_MARGIN) -> int:
-    """The index in ``climbed`` (the climbed lengths of the first starts of
-    ``SWEEP_STARTS``, in order) of the route the search goes on from, or -1 for the first
+    """The index in ``climbed`` (the climbed lengths of the first ``len(climbed)`` starts
+    of ``SWEEP_STARTS``, in order) of the route the search goes on from, or -1 for the first
     start (of length ``first``): the shortest of the first start and the strips, unless the
     shortest ring is shorter than that by more than ``margin``. Ties keep the earlier."""
     best, won = first, -1
