@@ -8,17 +8,26 @@ the best-known equal-circle coverings do better (Nurmela and Ostergard 2000: 13 
 radius about 0.194 x side cover a square, so 13 stops of R = 400 m serve any users of a 2 km
 square); the plane searches of :mod:`disk_cover.cover.search` find such arrangements from
 these starts.
+
+:func:`column_layouts` are starts for a given number of stops k: k points in c columns of the
+users' bounding box (c = 2 .. k - 1), the column counts differing by at most one, each column's
+points spread evenly over the box's height (and the same turned by 90 degrees). Good coverings
+of a square by few equal circles look like this (Nurmela and Ostergard 2000 draw them); the
+11-stop optimum of a 10 296-user instance of bench.milp_scaling (seed 4, d2d) lies within 80 m
+of the 4-3-4 layout, and ``squeeze`` reaches it from there where it fails from the
+round covers of row generation (docs/notes/2026-12-15-d2d-rounds.md).
 """
 
 from __future__ import annotations
 
 import math
+from itertools import permutations
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-__all__ = ["hex_lattice", "hex_cover"]
+__all__ = ["column_layouts", "hex_cover", "hex_lattice"]
 
 
 def hex_lattice(
@@ -61,3 +70,23 @@ def hex_cover(
                     best = kept
     assert best is not None
     return best
+
+
+def column_layouts(users: NDArray[np.float64], k: int) -> list[NDArray[np.float64]]:
+    """Every layout of ``k`` points in c columns (2 <= c <= k - 1) of the users' bounding box
+    whose column counts differ by at most one (each order of the counts once), column j at
+    the box's x = lo + (j + 1/2) / c x width and its m points at y = lo + (i + 1/2) / m x
+    height; then the same layouts with x and y swapped. Ordered by c, then by the counts
+    (lexicographic), the unswapped first: a fixed order for a deterministic search."""
+    lo, hi = users.min(axis=0), users.max(axis=0)
+    span = hi - lo
+    out: list[NDArray[np.float64]] = []
+    for swap in (False, True):
+        for c in range(2, k):
+            base = [k // c + (1 if j < k % c else 0) for j in range(c)]
+            for counts in sorted(set(permutations(base))):
+                u = np.concatenate([np.full(m, (j + 0.5) / c) for j, m in enumerate(counts)])
+                v = np.concatenate([(np.arange(m) + 0.5) / m for m in counts])
+                a, b = (v, u) if swap else (u, v)
+                out.append(lo + np.column_stack([a, b]) * span)
+    return out

@@ -15,6 +15,10 @@ The method (:func:`plane_start`):
    them to the working set and is squeezed again (at most ``GROW_ROUNDS`` times). Ends at the
    first stop count it cannot reach or at the floor.
 
+:func:`pattern_cover` is a second way to a cover of k stops, for ``solve_milp`` once its
+bound is one below its cover in d2d mode: ``squeeze`` from the column layouts of
+:func:`~disk_cover.cover.patterns.column_layouts` that miss fewest users.
+
 The work is a budget of squeeze starts (``tries`` per stop count), not of time, and the
 randomness one ``numpy`` generator of seed 0: the same instance gives the same cover. A
 deadline only cuts the descent short. Nothing here proves anything; every cover kept has
@@ -30,13 +34,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from disk_cover.cover.candidates import thin_by_cells
-from disk_cover.cover.patterns import hex_cover
+from disk_cover.cover.patterns import column_layouts, hex_cover
 from disk_cover.cover.search import pad, squeeze, unit_distance
 from disk_cover.errors import InternalError
 from disk_cover.instance.model import Instance
 from disk_cover.verify import DEFAULT_TOL, verify
 
-__all__ = ["CELL", "GROW_ROUNDS", "PlaneStart", "WorkingSet", "descend", "one_fewer", "plane_start", "squeeze_cover"]
+__all__ = [
+    "CELL", "GROW_ROUNDS", "PlaneStart", "WorkingSet", "descend", "one_fewer", "pattern_cover", "plane_start",
+    "squeeze_cover",
+]
 
 CELL = 1.0 / 6.0
 """Cell side (times the radius) of the working set's first users."""
@@ -140,6 +147,27 @@ def one_fewer(
     start = pad(work.users, work.partner, np.delete(best, int(np.argmin(load)), axis=0),
                 best.shape[0] - 1, work.d2d)
     return squeeze_cover(work, start, tries, deadline, rng)
+
+
+def pattern_cover(
+    work: WorkingSet, k: int, *, patterns: int, tries: int, deadline: float | None, rng: np.random.Generator
+) -> NDArray[np.float64] | None:
+    """A cover of the instance with ``k`` stops (verified), or None: of the column layouts of
+    ``k`` points (:func:`~disk_cover.cover.patterns.column_layouts`), the ``patterns`` that
+    leave fewest users of the instance unserved (ties: the layouts' order), each in turn
+    :func:`squeeze_cover`-ed with ``tries`` starts. A budget of work; the deadline only cuts
+    it short."""
+    if k < 3 or work.instance.n == 0:
+        return None
+    layouts = column_layouts(np.asarray(work.instance.users), k)
+    misses = [verify(work.instance, x, d2d=work.d2d).n_unserved for x in layouts]
+    for i in np.argsort(misses, kind="stable")[:patterns]:
+        if deadline is not None and time.perf_counter() >= deadline:
+            return None
+        got = squeeze_cover(work, layouts[int(i)], tries, deadline, rng)
+        if got is not None:
+            return got
+    return None
 
 
 @dataclass(frozen=True)

@@ -25,18 +25,29 @@ from numpy.typing import NDArray
 
 from disk_cover.cover import search
 from disk_cover.cover.budget import Budget
-from disk_cover.cover.plane_start import WorkingSet, descend, plane_start, squeeze_cover
+from disk_cover.cover.plane_start import (
+    WorkingSet,
+    descend,
+    pattern_cover,
+    plane_start,
+    squeeze_cover,
+)
 from disk_cover.cover.repair import complete_cover
 from disk_cover.instance.model import Instance
 from disk_cover.verify import DEFAULT_TOL, verify
 
-__all__ = ["SEARCH_SHARE", "SQUEEZE_TRIES", "START_SHARE", "START_TRIES", "START_USERS", "UpperSearch", "alongside"]
+__all__ = [
+    "PATTERNS", "PATTERN_TRIES", "SEARCH_SHARE", "SQUEEZE_TRIES", "START_SHARE", "START_TRIES", "START_USERS",
+    "UpperSearch", "alongside",
+]
 
 SEARCH_SHARE = 0.15  # of a time limit kept for the last local search (upper bound)
 SQUEEZE_TRIES = 6  # starts of one squeeze in ``improve`` (a budget of work, not of time)
 START_USERS = 5_000  # instances from this many users get the plane-search start
 START_TRIES = 2  # squeeze starts per stop count of the start's descent (work, not time)
 START_SHARE = 0.1  # of a time limit the start may use at most
+PATTERNS = 4  # column layouts squeezed once the d2d cover is one above the bound (work, not time)
+PATTERN_TRIES = 12  # squeeze starts per layout
 
 
 def alongside(task: Callable[[], Any], side: Callable[[Callable[[], bool]], None]) -> Any:
@@ -117,7 +128,10 @@ class UpperSearch:
         """``improve`` once ``start`` ran (a large instance), on the working set: the start's
         descent goes on from ``upper`` with ``SQUEEZE_TRIES`` starts per step (more than the
         start's); when ``upper`` then has one stop more than the bound ``floor``, the round's
-        stops are squeezed there and ``upper`` is shrunk over every user. Each search runs
+        stops are squeezed there, in d2d mode the ``PATTERNS`` column layouts of ``floor``
+        stops that miss fewest users are squeezed (:func:`pattern_cover`; the d2d optimum
+        at n ~ 10^4 is often one below the start, the strict one rarely), and ``upper`` is
+        shrunk over every user. Each search runs
         once per size of ``upper`` (``tried``; all are deterministic, a repeat would find the
         same), except the round's squeeze, whose start is new each round. The full-instance
         ``shrink`` from far above the bound, which the start's descent replaces at a fraction
@@ -136,6 +150,13 @@ class UpperSearch:
             return self.upper
         if stops.shape[0] == floor:
             moved = self._squeeze_round(stops)
+            if moved is not None:
+                return moved
+        if self.d2d and (self.upper.shape[0], "patterns") not in self.tried:
+            self.tried.add((self.upper.shape[0], "patterns"))
+            moved = pattern_cover(
+                self.work, floor, patterns=PATTERNS, tries=PATTERN_TRIES, deadline=self.budget.final, rng=rng
+            )
             if moved is not None:
                 return moved
         if (self.upper.shape[0], "shrink") in self.tried:
