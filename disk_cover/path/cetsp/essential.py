@@ -11,6 +11,11 @@
     longer count, so what remains stays served).
 ``unserved_groups``  groups no leg serves (after the points moved), with their cheapest
     insertion: the disk and leg of least detour estimate 2 max(0, dist - r).
+``served_legs`` / ``unserved_on`` the same from the route's vertices without the dense
+    (disks x legs) distances: a disk meets leg [a, b] only if its centre lies within
+    |b - a| / 2 + r of the leg's midpoint, so a KD-tree of the centres gives every pair that
+    can meet (exact, not a cut-off), and only the few unserved disks get all their leg
+    distances. On bubbles9 (594 disks, routes of ~290 legs) 20 ms -> about 2 ms per call.
 """
 
 from __future__ import annotations
@@ -20,10 +25,17 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from disk_cover.path.cetsp.geometry import segment_distance
+from disk_cover.path.cetsp.geometry import pair_distance, segment_distance
 from disk_cover.path.targets import Targets
 
-__all__ = ["essential_disks", "leg_distances", "redundant_visits", "unserved_groups"]
+__all__ = [
+    "essential_disks",
+    "leg_distances",
+    "redundant_visits",
+    "served_legs",
+    "unserved_groups",
+    "unserved_on",
+]
 
 _CHUNK = 256
 _SLACK = 1e-9
@@ -73,12 +85,39 @@ def _group_legs(t: Targets, dist: NDArray[np.float64]) -> NDArray[np.bool_]:
     return out
 
 
-def redundant_visits(
-    t: Targets, seq: NDArray[np.int64], vertices: NDArray[np.float64], dist: NDArray[np.float64]
+def served_legs(
+    t: Targets, vertices: NDArray[np.float64], tree: cKDTree | None = None
 ) -> NDArray[np.bool_]:
-    """Mask over ``seq`` of visits to drop. Visit k is vertex k + 1, between legs k, k + 1."""
+    """(g, l): group g served by leg l, the same as from :func:`leg_distances` but with the
+    distances of the pairs a KD-tree of the centres (``tree``, built when None) can match."""
+    a, b = vertices[:-1], vertices[1:]
+    tree = cKDTree(t.centres) if tree is None else tree
+    reach = 0.5 * np.linalg.norm(b - a, axis=1) + float(t.radii.max()) + 2 * _SLACK
+    hits = tree.query_ball_point(0.5 * (a + b), reach)
+    sizes = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
+    out = np.zeros((t.n_groups, a.shape[0]), dtype=bool)
+    if sizes.sum() == 0:
+        return out
+    disk = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])
+    leg = np.repeat(np.arange(a.shape[0]), sizes)
+    meets = pair_distance(t.centres[disk], a[leg], b[leg]) <= t.radii[disk] + _SLACK
+    out[t.group[disk[meets]], leg[meets]] = True
+    return out
+
+
+def redundant_visits(
+    t: Targets,
+    seq: NDArray[np.int64],
+    vertices: NDArray[np.float64],
+    dist: NDArray[np.float64] | None = None,
+    served: NDArray[np.bool_] | None = None,
+) -> NDArray[np.bool_]:
+    """Mask over ``seq`` of visits to drop. Visit k is vertex k + 1, between legs k, k + 1.
+    Which legs serve which group: ``served`` (:func:`served_legs`) or from ``dist``."""
     m = seq.size
-    served = _group_legs(t, dist)
+    if served is None:
+        assert dist is not None
+        served = _group_legs(t, dist)
     prev, cur = vertices[:m], vertices[1 : m + 1]
     saving = np.linalg.norm(cur - prev, axis=1)
     if vertices.shape[0] >= m + 2:  # closed: every visit has a next vertex
@@ -112,9 +151,28 @@ def unserved_groups(
     served: NDArray[np.bool_] = np.asarray(_group_legs(t, dist).any(axis=1))
     if served.all():
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    lack = ~served[t.group]
-    disks = np.nonzero(lack)[0]
-    detour = np.maximum(dist[disks] - t.radii[disks, None], 0.0)
+    disks = np.nonzero(~served[t.group])[0]
+    return _cheapest(t, disks, dist[disks])
+
+
+def unserved_on(
+    t: Targets, vertices: NDArray[np.float64], served: NDArray[np.bool_]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`unserved_groups` from ``served`` (:func:`served_legs`): only the disks of the
+    unserved groups get their distances to every leg."""
+    hit: NDArray[np.bool_] = np.asarray(served.any(axis=1))
+    if hit.all():
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    disks = np.nonzero(~hit[t.group])[0]
+    return _cheapest(t, disks, segment_distance(t.centres[disks], vertices[:-1], vertices[1:]))
+
+
+def _cheapest(
+    t: Targets, disks: NDArray[np.int64], dist: NDArray[np.float64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Per group of ``disks`` (rows of ``dist``: their leg distances) the disk and leg of
+    least detour estimate 2 max(0, d - r)."""
+    detour = np.maximum(dist - t.radii[disks, None], 0.0)
     best_leg = detour.argmin(axis=1)
     best = detour[np.arange(disks.size), best_leg]
     order = np.lexsort((best, t.group[disks]))

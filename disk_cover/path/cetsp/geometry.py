@@ -14,6 +14,7 @@ __all__ = [
     "legs_length",
     "route_length",
     "segment_distance",
+    "pair_distance",
     "closest_on_segment",
     "project_disk",
 ]
@@ -59,6 +60,18 @@ def segment_distance(centres: FloatArray, starts: FloatArray, ends: FloatArray) 
     t = np.clip(np.where(den[None, :] > 0, t, 0.0), 0.0, 1.0)
     diff = rel - t[:, :, None] * ab[None, :, :]
     return np.sqrt(np.einsum("klj,klj->kl", diff, diff))
+
+
+def pair_distance(c: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise: the distance of c[k] to the segment a[k]b[k] (the arithmetic of
+    :func:`segment_distance`, one pair per row)."""
+    ab = b - a
+    den = np.einsum("ij,ij->i", ab, ab)
+    rel = c - a
+    t = np.einsum("ij,ij->i", rel, ab) / np.where(den > 0, den, 1.0)
+    t = np.clip(np.where(den > 0, t, 0.0), 0.0, 1.0)
+    diff = rel - t[:, None] * ab
+    return np.sqrt(np.einsum("ij,ij->i", diff, diff))
 
 
 def project_disk(p: FloatArray, c: FloatArray, r: FloatArray) -> FloatArray:

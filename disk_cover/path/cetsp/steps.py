@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
-from disk_cover.path.cetsp.essential import leg_distances, redundant_visits, unserved_groups
+from disk_cover.path.cetsp.essential import redundant_visits, served_legs, unserved_on
 from disk_cover.path.cetsp.geometry import closest_on_segment, polyline, project_disk
 from disk_cover.path.cetsp.order import lkh_order
 from disk_cover.path.cetsp.socp import solve_socp
@@ -39,6 +40,7 @@ class Steps:
 
     def __init__(self, t: Targets, closed: bool, counts: dict[str, int]) -> None:
         self.t, self.closed, self.counts = t, closed, counts
+        self.tree = cKDTree(t.centres)
 
     def _count(self, key: str, k: int = 1) -> None:
         self.counts[key] = self.counts.get(key, 0) + k
@@ -55,14 +57,15 @@ class Steps:
 
     def drop(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray]:
         verts = polyline(self.t.origin, pts, self.closed)
-        mask = redundant_visits(self.t, seq, verts, leg_distances(self.t, verts))
+        served = served_legs(self.t, verts, self.tree)
+        mask = redundant_visits(self.t, seq, verts, served=served)
         self._count("dropped", int(mask.sum()))
         return seq[~mask], pts[~mask]
 
     def repair(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray, bool]:
         """Every unserved group inserted at its cheapest leg (True when there was none)."""
         verts = polyline(self.t.origin, pts, self.closed)
-        disks, legs = unserved_groups(self.t, leg_distances(self.t, verts))
+        disks, legs = unserved_on(self.t, verts, served_legs(self.t, verts, self.tree))
         if disks.size == 0:
             return seq, pts, True
         self._count("repaired", int(disks.size))
