@@ -16,6 +16,11 @@ open    a Hamiltonian path from the origin with a free end: the tour through a d
         ``OPEN_MATRIX_LIMIT`` points the closed tour is cut at the origin instead (its
         longer origin edge removed).
 
+``period`` sets LKH's INITIAL_PERIOD (the length of the first period of the subgradient
+ascent that computes the candidate edges; LKH's default is max(n / 2, 100)): on the search's
+routes (bubbles9, ~250 points) the ascent is most of a call, and a period of 20 costs a
+third of the time for the same tours (47 calls of a kick sequence: mean length -0.003 %).
+
 Closed tours use LKH's Delaunay candidate set (1.3 s instead of 2.9 s on 1000 random
 points, the same tour length at 100 trials). LKH is run with a fixed SEED, so the same points give the same order.
 """
@@ -51,7 +56,9 @@ def _rotate(tour: list[int], start: int) -> NDArray[np.int64]:
     return np.roll(t, -k)
 
 
-def _closed(nodes: NDArray[np.float64], runs: int, seed: int, trials: int) -> NDArray[np.int64]:
+def _closed(
+    nodes: NDArray[np.float64], runs: int, seed: int, trials: int, extra: str = ""
+) -> NDArray[np.int64]:
     """A tour over ``nodes`` (row 0 the origin) starting at 0."""
     span = float(np.ptp(nodes, axis=0).max()) or 1.0
     xy = (nodes - nodes.min(axis=0)) * (_SCALE_TARGET / span)
@@ -60,10 +67,12 @@ def _closed(nodes: NDArray[np.float64], runs: int, seed: int, trials: int) -> ND
         f"TYPE : TSP\nDIMENSION : {len(nodes)}\nEDGE_WEIGHT_TYPE : EUC_2D\n"
         f"NODE_COORD_SECTION\n{lines}\nEOF\n"
     )
-    return _rotate(_solve(problem, runs, seed, trials, _DELAUNAY), 0)
+    return _rotate(_solve(problem, runs, seed, trials, _DELAUNAY + extra), 0)
 
 
-def _open(nodes: NDArray[np.float64], runs: int, seed: int, trials: int) -> NDArray[np.int64]:
+def _open(
+    nodes: NDArray[np.float64], runs: int, seed: int, trials: int, extra: str = ""
+) -> NDArray[np.int64]:
     """A path over ``nodes`` from row 0 with a free end, by the dummy-node tour."""
     n = len(nodes)
     d = cdist(nodes, nodes)
@@ -76,7 +85,7 @@ def _open(nodes: NDArray[np.float64], runs: int, seed: int, trials: int) -> NDAr
         f"TYPE : TSP\nDIMENSION : {n + 1}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
         f"EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n{rows}\nEOF\n"
     )
-    tour = _rotate(_solve(problem, runs, seed, trials), 0)
+    tour = _rotate(_solve(problem, runs, seed, trials, extra), 0)
     if tour[1] == n:  # origin, dummy, ...: walk the other way
         tour = np.concatenate([[0], tour[1:][::-1]])
     return tour[tour != n]
@@ -114,13 +123,16 @@ def lkh_order(
     seed: int = 0,
     runs: int = 1,
     trials: int | None = None,
+    period: int | None = None,
 ) -> NDArray[np.int64]:
     """A short visiting order of ``points`` (indices) from the origin; points closer than
-    1e-6 of the span are merged into one node and visited together."""
+    1e-6 of the span are merged into one node and visited together. ``period``: LKH's
+    INITIAL_PERIOD (None: LKH's default)."""
+    extra = "" if period is None else f"INITIAL_PERIOD = {int(period)}\n"
     rep, inv = _merge_coincident(points)
     if rep.size < points.shape[0]:
-        return _expand(_order(origin, points[rep], closed, seed, runs, trials), inv)
-    return _order(origin, points, closed, seed, runs, trials)
+        return _expand(_order(origin, points[rep], closed, seed, runs, trials, extra), inv)
+    return _order(origin, points, closed, seed, runs, trials, extra)
 
 
 def _order(
@@ -130,6 +142,7 @@ def _order(
     seed: int,
     runs: int,
     trials: int | None,
+    extra: str = "",
 ) -> NDArray[np.int64]:
     m = points.shape[0]
     if m <= 2:
@@ -140,9 +153,9 @@ def _order(
     nodes = np.vstack([origin[None, :], points])
     trials = m if trials is None else trials
     if closed:
-        tour = _closed(nodes, runs, seed, trials)
+        tour = _closed(nodes, runs, seed, trials, extra)
     elif m + 1 <= OPEN_MATRIX_LIMIT:
-        tour = _open(nodes, runs, seed, trials)
+        tour = _open(nodes, runs, seed, trials, extra)
     else:
-        tour = _cut(nodes, _closed(nodes, runs, seed, trials))
+        tour = _cut(nodes, _closed(nodes, runs, seed, trials, extra))
     return tour[1:] - 1

@@ -33,6 +33,11 @@ IntArray = NDArray[np.int64]
 
 MAX_REPAIRS = 20
 """Repair / descend rounds of a settle before it gives up."""
+LKH_TRIALS = 20
+LKH_PERIOD = 20
+"""LKH's MAX_TRIALS and INITIAL_PERIOD in the order step (100 and LKH's default before: on
+the 47 LKH calls of 8 kicks on bubbles9 the tours' mean length -0.003 % in 0.3 of the time;
+the points of a route are mostly ordered already, and each call is a kick or a round)."""
 
 
 class Steps:
@@ -47,8 +52,9 @@ class Steps:
 
     def order(self, pts: FloatArray, seed: int) -> IntArray:
         self._count("lkh_calls")
+        trials = min(LKH_TRIALS, max(pts.shape[0], 1))
         return lkh_order(
-            self.t.origin, pts, closed=self.closed, seed=seed, trials=min(100, max(pts.shape[0], 1))
+            self.t.origin, pts, closed=self.closed, seed=seed, trials=trials, period=LKH_PERIOD
         )
 
     def descend(self, seq: IntArray, pts: FloatArray) -> FloatArray:
