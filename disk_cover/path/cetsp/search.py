@@ -191,7 +191,12 @@ def search_route(
     spends the time left after the budget on further starts (alternately hitting sets of
     later seeds and crossovers of two routes of the pool, each with the same share of
     kicks) until ``FILL_PATIENCE`` starts in a row bring nothing, the best route kept: the
-    result then depends on the machine's speed."""
+    result then depends on the machine's speed. With ``fill_until``, a block of kicks (a
+    start's, or a continuation's) that shortens the best route is followed by another block
+    of kicks on the best route before the next start ("continued"; a continuation that brings
+    nothing does not count against the patience): on bubbles9 the climbed sweep start goes
+    2287.4 -> 2208.1 -> 2197.0 -> 2172.0 in three blocks of 25 kicks, where the hitting-set
+    starts after the first block brought nothing."""
     s = _Search(t, closed, seed)
     keep = essential_disks(t)
     s.counts["essential_disks"] = int(keep.size)
@@ -204,24 +209,33 @@ def search_route(
     n_starts = _restarts(total)
     s.counts["kicks"] = 0
     pool: list[tuple[IntArray, FloatArray, float]] = []
-    r = stale = 0
-    while r < n_starts or _filling(fill_until, stale):
+    r = stale = more = 0
+    again = False
+    while again or r < n_starts or _filling(fill_until, stale):
         end = deadline if r < n_starts else min(deadline, fill_until or deadline)
-        if r and time.monotonic() >= end:
+        if (r or again) and time.monotonic() >= end:
             s.counts["stopped_by_time"] = 1
             break
-        if r == 0:
+        if again:  # the best route's kicks go on (fill_until only, after an improvement)
+            more += 1
+            s.counts["continued"] = more
+            pool = [x for x in pool if x[0] is not seq]
+            cs, cp, cl = seq, pts, best
+        elif r == 0:
             cs, cp, cl = seq, pts, best
         else:
             cs, cp = _begin(s, keep, pool, rng, r, r >= n_starts and r % 2 == 0, seed)
             cs, cp, cl = s.climb(cs, cp, seed, end)
-        cs, cp, cl = _kicks(s, rng, cs, cp, cl, total // n_starts, seed + 1000 * r, end)
+        block = seed + 1000 * r + 100 * more * again
+        cs, cp, cl = _kicks(s, rng, cs, cp, cl, total // n_starts, block, end)
         pool = sorted([*pool, (cs, cp, cl)], key=lambda x: x[2])[:POOL]
-        stale += 1
-        if cl < best * (1 - 1e-9):
+        stale += 0 if again else 1
+        improved = cl < best * (1 - 1e-9)
+        if improved:
             seq, pts, best, stale = cs, cp, cl, 0
-            s.counts["best_start"] = r
-        r += 1
+            s.counts["best_start"] = r - 1 if again else r
+        r += 0 if again else 1
+        again = fill_until is not None and improved
     s.counts["restarts"] = r
     return Route(seq, pts, s.length(pts), s.counts)
 
