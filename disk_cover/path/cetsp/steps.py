@@ -88,8 +88,10 @@ class Steps:
         """descend, drop, descend, repair / descend until every group is served (None when
         that does not converge in ``MAX_REPAIRS`` rounds)."""
         pts = self.descend(seq, pts)
+        m = seq.size
         seq, pts = self.drop(seq, pts)
-        pts = self.descend(seq, pts)
+        if seq.size < m:  # else the same SOCP again: the same answer (the solver is not warm-started)
+            pts = self.descend(seq, pts)
         for _ in range(MAX_REPAIRS):
             seq, pts, ok = self.repair(seq, pts)
             if ok:
