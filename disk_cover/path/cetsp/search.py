@@ -198,6 +198,7 @@ def search_route(
     2287.4 -> 2208.1 -> 2197.0 -> 2172.0 in three blocks of 25 kicks, where the hitting-set
     starts after the first block brought nothing."""
     s = _Search(t, closed, seed)
+    s.quick = fill_until is not None  # the short LKH of :mod:`.steps`: more kicks in the time
     keep = essential_disks(t)
     s.counts["essential_disks"] = int(keep.size)
     rng = np.random.default_rng(seed)

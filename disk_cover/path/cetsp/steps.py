@@ -35,9 +35,12 @@ MAX_REPAIRS = 20
 """Repair / descend rounds of a settle before it gives up."""
 LKH_TRIALS = 20
 LKH_PERIOD = 20
-"""LKH's MAX_TRIALS and INITIAL_PERIOD in the order step (100 and LKH's default before: on
-the 47 LKH calls of 8 kicks on bubbles9 the tours' mean length -0.003 % in 0.3 of the time;
-the points of a route are mostly ordered already, and each call is a kick or a round)."""
+"""LKH's MAX_TRIALS and INITIAL_PERIOD in the order step of the time-filled search
+(:attr:`Steps.quick`; otherwise 100 and LKH's default max(n / 2, 100)): on the 47 LKH calls
+of 8 kicks on bubbles9 the tours' mean length -0.003 % in 0.3 of the time, so a filled
+search makes more kicks. The kick-counted default keeps the former settings: with these,
+``bench.trajectory_data --kicks 40`` (hover) came out longer on 6 of 28 rows (up to +1.76 %)
+and shorter on 2."""
 
 
 class Steps:
@@ -46,15 +49,18 @@ class Steps:
     def __init__(self, t: Targets, closed: bool, counts: dict[str, int]) -> None:
         self.t, self.closed, self.counts = t, closed, counts
         self.tree = cKDTree(t.centres)
+        self.quick = False
+        """Order with ``LKH_TRIALS`` / ``LKH_PERIOD`` (set by the time-filled search)."""
 
     def _count(self, key: str, k: int = 1) -> None:
         self.counts[key] = self.counts.get(key, 0) + k
 
     def order(self, pts: FloatArray, seed: int) -> IntArray:
         self._count("lkh_calls")
-        trials = min(LKH_TRIALS, max(pts.shape[0], 1))
+        trials = min(LKH_TRIALS if self.quick else 100, max(pts.shape[0], 1))
+        period = LKH_PERIOD if self.quick else None
         return lkh_order(
-            self.t.origin, pts, closed=self.closed, seed=seed, trials=trials, period=LKH_PERIOD
+            self.t.origin, pts, closed=self.closed, seed=seed, trials=trials, period=period
         )
 
     def descend(self, seq: IntArray, pts: FloatArray) -> FloatArray:
