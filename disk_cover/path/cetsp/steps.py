@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
-from disk_cover.path.cetsp.essential import leg_distances, redundant_visits, unserved_groups
+from disk_cover.path.cetsp.essential import redundant_visits, served_legs, unserved_on
 from disk_cover.path.cetsp.geometry import closest_on_segment, polyline, project_disk
 from disk_cover.path.cetsp.order import lkh_order
 from disk_cover.path.cetsp.socp import solve_socp
@@ -32,6 +33,14 @@ IntArray = NDArray[np.int64]
 
 MAX_REPAIRS = 20
 """Repair / descend rounds of a settle before it gives up."""
+LKH_TRIALS = 20
+LKH_PERIOD = 20
+"""LKH's MAX_TRIALS and INITIAL_PERIOD in the order step of the time-filled search
+(:attr:`Steps.quick`; otherwise 100 and LKH's default max(n / 2, 100)): on the 47 LKH calls
+of 8 kicks on bubbles9 the tours' mean length -0.003 % in 0.3 of the time, so a filled
+search makes more kicks. The kick-counted default keeps the former settings: with these,
+``bench.trajectory_data --kicks 40`` (hover) came out longer on 6 of 28 rows (up to +1.76 %)
+and shorter on 2."""
 
 
 class Steps:
@@ -39,14 +48,19 @@ class Steps:
 
     def __init__(self, t: Targets, closed: bool, counts: dict[str, int]) -> None:
         self.t, self.closed, self.counts = t, closed, counts
+        self.tree = cKDTree(t.centres)
+        self.quick = False
+        """Order with ``LKH_TRIALS`` / ``LKH_PERIOD`` (set by the time-filled search)."""
 
     def _count(self, key: str, k: int = 1) -> None:
         self.counts[key] = self.counts.get(key, 0) + k
 
     def order(self, pts: FloatArray, seed: int) -> IntArray:
         self._count("lkh_calls")
+        trials = min(LKH_TRIALS if self.quick else 100, max(pts.shape[0], 1))
+        period = LKH_PERIOD if self.quick else None
         return lkh_order(
-            self.t.origin, pts, closed=self.closed, seed=seed, trials=min(100, max(pts.shape[0], 1))
+            self.t.origin, pts, closed=self.closed, seed=seed, trials=trials, period=period
         )
 
     def descend(self, seq: IntArray, pts: FloatArray) -> FloatArray:
@@ -55,14 +69,15 @@ class Steps:
 
     def drop(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray]:
         verts = polyline(self.t.origin, pts, self.closed)
-        mask = redundant_visits(self.t, seq, verts, leg_distances(self.t, verts))
+        served = served_legs(self.t, verts, self.tree)
+        mask = redundant_visits(self.t, seq, verts, served=served)
         self._count("dropped", int(mask.sum()))
         return seq[~mask], pts[~mask]
 
     def repair(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray, bool]:
         """Every unserved group inserted at its cheapest leg (True when there was none)."""
         verts = polyline(self.t.origin, pts, self.closed)
-        disks, legs = unserved_groups(self.t, leg_distances(self.t, verts))
+        disks, legs = unserved_on(self.t, verts, served_legs(self.t, verts, self.tree))
         if disks.size == 0:
             return seq, pts, True
         self._count("repaired", int(disks.size))
@@ -79,8 +94,10 @@ class Steps:
         """descend, drop, descend, repair / descend until every group is served (None when
         that does not converge in ``MAX_REPAIRS`` rounds)."""
         pts = self.descend(seq, pts)
+        m = seq.size
         seq, pts = self.drop(seq, pts)
-        pts = self.descend(seq, pts)
+        if seq.size < m:  # else the same SOCP again: the same answer (the solver is not warm-started)
+            pts = self.descend(seq, pts)
         for _ in range(MAX_REPAIRS):
             seq, pts, ok = self.repair(seq, pts)
             if ok:
