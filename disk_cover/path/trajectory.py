@@ -105,9 +105,10 @@ LATE_NODES = 20
 """The node budget when the time limit is used up by the search: a bound is still proven."""
 LATE_SHARE = 0.05
 LATE_SECONDS = 1.0
-"""Under a time limit the branch-and-bound gets at least ``LATE_SHARE`` of it plus
-``LATE_SECONDS``, even when the search used the limit up (then for at most ``LATE_NODES``
-nodes), so the call ends within about that much past the limit."""
+"""Under a time limit the branch-and-bound gets the time left; when that is at most
+``LATE_SECONDS`` (the search used the limit up), ``LATE_SHARE`` of the limit plus
+``LATE_SECONDS`` (then for at most ``LATE_NODES`` nodes), so the call ends within about
+that much past the limit."""
 BOUND_SHARE = 0.15
 """At coreset scale (``coreset_above``) the growth of the coreset must end by this share of
 the time limit before it, leaving the branch-and-bound its time (at 10^6 users its 200 nodes
@@ -130,7 +131,7 @@ def _branch_and_bound(
     if nodes == 0:
         return None
     left = deadline - time.monotonic()
-    limit = None if math.isinf(left) else max(left, late)
+    limit = None if math.isinf(left) else left if left > LATE_SECONDS else late
     return exact_trajectory(
         targets.origin, targets.centres, targets.radii, groups=targets.group, closed=closed,
         time_limit=limit, node_limit=nodes if left > 0 else min(nodes, LATE_NODES),
