@@ -26,7 +26,7 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
-from disk_cover.path.cetsp.essential import leg_distances, unserved_groups
+from disk_cover.path.cetsp.essential import served_legs, unserved_on
 from disk_cover.path.cetsp.geometry import (
     closest_on_segment,
     polyline,
@@ -77,7 +77,7 @@ class Descent(Steps):
 def spurs(t: Targets, seq: IntArray, pts: FloatArray, closed: bool) -> tuple[IntArray, FloatArray]:
     """Every group of ``t`` the route misses served by a spur a -> p -> q -> p -> b."""
     verts = polyline(t.origin, pts, closed)
-    disks, legs = unserved_groups(t, leg_distances(t, verts))
+    disks, legs = unserved_on(t, verts, served_legs(t, verts))
     if disks.size == 0:
         return seq, pts
     a, b, c = verts[legs], verts[legs + 1], t.centres[disks]

@@ -9,13 +9,14 @@
 ``redundant_visits`` visits whose group is already served by a leg of the route that
     does not touch them (greedy, the largest saving first; legs next to a dropped visit no
     longer count, so what remains stays served).
-``unserved_groups``  groups no leg serves (after the points moved), with their cheapest
-    insertion: the disk and leg of least detour estimate 2 max(0, dist - r).
-``served_legs`` / ``unserved_on`` the same from the route's vertices without the dense
-    (disks x legs) distances: a disk meets leg [a, b] only if its centre lies within
-    |b - a| / 2 + r of the leg's midpoint, so a KD-tree of the centres gives every pair that
-    can meet (exact, not a cut-off), and only the few unserved disks get all their leg
-    distances. On bubbles9 (594 disks, routes of ~290 legs) 20 ms -> about 2 ms per call.
+``served_legs``  which legs serve which group, without the dense (disks x legs) distances:
+    a disk meets leg [a, b] only if its centre lies within |b - a| / 2 + r of the leg's
+    midpoint, so a KD-tree of the centres gives every pair that can meet (exact, not a
+    cut-off). On bubbles9 (594 disks, routes of ~290 legs) 20 ms -> about 2 ms per call
+    against the dense distances.
+``unserved_on``  groups no leg serves (after the points moved), with their cheapest
+    insertion: the disk and leg of least detour estimate 2 max(0, dist - r); only the few
+    unserved disks get their distances to every leg.
 """
 
 from __future__ import annotations
@@ -28,16 +29,8 @@ from scipy.spatial import cKDTree
 from disk_cover.path.cetsp.geometry import pair_distance, segment_distance
 from disk_cover.path.targets import Targets
 
-__all__ = [
-    "essential_disks",
-    "leg_distances",
-    "redundant_visits",
-    "served_legs",
-    "unserved_groups",
-    "unserved_on",
-]
+__all__ = ["essential_disks", "redundant_visits", "served_legs", "unserved_on"]
 
-_CHUNK = 256
 _SLACK = 1e-9
 
 
@@ -68,27 +61,10 @@ def essential_disks(t: Targets) -> NDArray[np.int64]:
     return np.nonzero(~drop[t.group])[0].astype(np.int64)
 
 
-def leg_distances(t: Targets, vertices: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(k, l) distance of every disk centre to every leg of the polyline ``vertices``."""
-    starts, ends = vertices[:-1], vertices[1:]
-    out = np.empty((t.centres.shape[0], starts.shape[0]))
-    for s in range(0, t.centres.shape[0], _CHUNK):
-        out[s : s + _CHUNK] = segment_distance(t.centres[s : s + _CHUNK], starts, ends)
-    return out
-
-
-def _group_legs(t: Targets, dist: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """(g, l): group g served by leg l."""
-    meets = dist <= t.radii[:, None] + _SLACK
-    out = np.zeros((t.n_groups, dist.shape[1]), dtype=bool)
-    np.logical_or.at(out, t.group, meets)
-    return out
-
-
 def served_legs(
     t: Targets, vertices: NDArray[np.float64], tree: cKDTree | None = None
 ) -> NDArray[np.bool_]:
-    """(g, l): group g served by leg l, the same as from :func:`leg_distances` but with the
+    """(g, l): group g served by leg l (a disk of g within its radius of the leg), from the
     distances of the pairs a KD-tree of the centres (``tree``, built when None) can match."""
     a, b = vertices[:-1], vertices[1:]
     tree = cKDTree(t.centres) if tree is None else tree
@@ -109,15 +85,11 @@ def redundant_visits(
     t: Targets,
     seq: NDArray[np.int64],
     vertices: NDArray[np.float64],
-    dist: NDArray[np.float64] | None = None,
-    served: NDArray[np.bool_] | None = None,
+    served: NDArray[np.bool_],
 ) -> NDArray[np.bool_]:
-    """Mask over ``seq`` of visits to drop. Visit k is vertex k + 1, between legs k, k + 1.
-    Which legs serve which group: ``served`` (:func:`served_legs`) or from ``dist``."""
+    """Mask over ``seq`` of visits to drop. Visit k is vertex k + 1, between legs k, k + 1;
+    ``served``: which legs serve which group (:func:`served_legs`)."""
     m = seq.size
-    if served is None:
-        assert dist is not None
-        served = _group_legs(t, dist)
     prev, cur = vertices[:m], vertices[1 : m + 1]
     saving = np.linalg.norm(cur - prev, axis=1)
     if vertices.shape[0] >= m + 2:  # closed: every visit has a next vertex
@@ -144,22 +116,12 @@ def redundant_visits(
     return drop
 
 
-def unserved_groups(
-    t: Targets, dist: NDArray[np.float64]
-) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """(disks, legs): for every unserved group its cheapest disk and the leg to detour from."""
-    served: NDArray[np.bool_] = np.asarray(_group_legs(t, dist).any(axis=1))
-    if served.all():
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    disks = np.nonzero(~served[t.group])[0]
-    return _cheapest(t, disks, dist[disks])
-
-
 def unserved_on(
     t: Targets, vertices: NDArray[np.float64], served: NDArray[np.bool_]
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """:func:`unserved_groups` from ``served`` (:func:`served_legs`): only the disks of the
-    unserved groups get their distances to every leg."""
+    """(disks, legs): for every group no leg serves (``served``: :func:`served_legs`) its
+    cheapest disk and the leg to detour from; only these groups' disks get their distances
+    to every leg."""
     hit: NDArray[np.bool_] = np.asarray(served.any(axis=1))
     if hit.all():
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)

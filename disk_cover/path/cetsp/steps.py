@@ -70,7 +70,7 @@ class Steps:
     def drop(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray]:
         verts = polyline(self.t.origin, pts, self.closed)
         served = served_legs(self.t, verts, self.tree)
-        mask = redundant_visits(self.t, seq, verts, served=served)
+        mask = redundant_visits(self.t, seq, verts, served)
         self._count("dropped", int(mask.sum()))
         return seq[~mask], pts[~mask]
 

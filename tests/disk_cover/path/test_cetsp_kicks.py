@@ -9,14 +9,8 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from disk_cover.path.cetsp.essential import (
-    leg_distances,
-    redundant_visits,
-    served_legs,
-    unserved_groups,
-    unserved_on,
-)
-from disk_cover.path.cetsp.geometry import polyline, route_length
+from disk_cover.path.cetsp.essential import redundant_visits, served_legs, unserved_on
+from disk_cover.path.cetsp.geometry import polyline, route_length, segment_distance
 from disk_cover.path.cetsp.moves import _gains
 from disk_cover.path.cetsp.order import lkh_order
 from disk_cover.path.cetsp.search import search_route
@@ -35,6 +29,23 @@ def _field(seed: int, k: int = 300) -> Targets:
     )
 
 
+def _dense_unserved(t: Targets, dist: np.ndarray, served: np.ndarray) -> tuple[list, list]:
+    """Brute force: per unserved group (in group order) the disk and leg of least detour
+    2 max(0, d - r), the first such pair in (disk, leg) order."""
+    disks, legs = [], []
+    for g in np.nonzero(~served.any(axis=1))[0]:
+        best = None
+        for k in np.nonzero(t.group == g)[0]:
+            for j in range(dist.shape[1]):
+                detour = max(dist[k, j] - t.radii[k], 0.0)
+                if best is None or detour < best[0]:
+                    best = (detour, k, j)
+        assert best is not None
+        disks.append(best[1])
+        legs.append(best[2])
+    return disks, legs
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_served_legs_equal_the_dense_distances(seed: int) -> None:
     t = _field(seed)
@@ -45,17 +56,16 @@ def test_served_legs_equal_the_dense_distances(seed: int) -> None:
         if spread < 1:
             pts = pts[np.lexsort((pts[:, 0], np.floor(pts[:, 1] / 10)))]
         verts = polyline(t.origin, pts, True)
-        dist = leg_distances(t, verts)
+        dist = segment_distance(t.centres, verts[:-1], verts[1:])
         served = served_legs(t, verts, cKDTree(t.centres))
         meets = dist <= t.radii[:, None] + 1e-9
         want = np.zeros_like(served)
         np.logical_or.at(want, t.group, meets)
         assert served.any() and (served == want).all()
-        a, b = unserved_groups(t, dist), unserved_on(t, verts, served)
-        assert a[0].size > 0 and (a[0] == b[0]).all() and (a[1] == b[1]).all()
-        seq = idx.astype(np.int64)
-        drop_dense = redundant_visits(t, seq, verts, dist)
-        assert (drop_dense == redundant_visits(t, seq, verts, served=served)).all()
+        disks, legs = unserved_on(t, verts, served)
+        assert disks.size > 0 and (disks.tolist(), legs.tolist()) == _dense_unserved(t, dist, want)
+        drop = redundant_visits(t, idx.astype(np.int64), verts, served)
+        assert drop.any() and not drop.all()
 
 
 def _dense_gains(o: np.ndarray, pts: np.ndarray, c: np.ndarray, r: np.ndarray) -> np.ndarray:
