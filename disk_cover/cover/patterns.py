@@ -21,13 +21,17 @@ round covers of row generation (docs/notes/2026-12-15-d2d-rounds.md).
 from __future__ import annotations
 
 import math
-from itertools import permutations
+from itertools import combinations, islice
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-__all__ = ["column_layouts", "hex_cover", "hex_lattice"]
+__all__ = ["MAX_ORDERS", "column_layouts", "hex_cover", "hex_lattice"]
+
+MAX_ORDERS = 64
+"""Orders of the column counts per number of columns at most (there are C(c, k mod c); for
+k = 11 at most 56, so all; without a cap k = 12 took 8 s and k = 14 minutes)."""
 
 
 def hex_lattice(
@@ -72,19 +76,29 @@ def hex_cover(
     return best
 
 
+def _count_orders(k: int, c: int) -> list[tuple[int, ...]]:
+    """The distinct orders of c column counts summing to k and differing by at most one,
+    sorted (lexicographic); when there are more than ``MAX_ORDERS``, the sorted first
+    ``MAX_ORDERS`` of those whose larger columns' positions come first in
+    ``itertools.combinations`` order."""
+    q, big = divmod(k, c)
+    picks = islice(combinations(range(c), big), MAX_ORDERS)
+    return sorted(tuple(q + 1 if j in chosen else q for j in range(c)) for chosen in picks)
+
+
 def column_layouts(users: NDArray[np.float64], k: int) -> list[NDArray[np.float64]]:
-    """Every layout of ``k`` points in c columns (2 <= c <= k - 1) of the users' bounding box
-    whose column counts differ by at most one (each order of the counts once), column j at
-    the box's x = lo + (j + 1/2) / c x width and its m points at y = lo + (i + 1/2) / m x
-    height; then the same layouts with x and y swapped. Ordered by c, then by the counts
-    (lexicographic), the unswapped first: a fixed order for a deterministic search."""
+    """Layouts of ``k`` points in c columns (2 <= c <= k - 1) of the users' bounding box
+    whose column counts differ by at most one (each order of the counts once, at most
+    ``MAX_ORDERS`` orders per c), column j at the box's x = lo + (j + 1/2) / c x width and
+    its m points at y = lo + (i + 1/2) / m x height; then the same layouts with x and y
+    swapped. Ordered by c, then by the counts (lexicographic), the unswapped first: a fixed
+    order for a deterministic search."""
     lo, hi = users.min(axis=0), users.max(axis=0)
     span = hi - lo
     out: list[NDArray[np.float64]] = []
     for swap in (False, True):
         for c in range(2, k):
-            base = [k // c + (1 if j < k % c else 0) for j in range(c)]
-            for counts in sorted(set(permutations(base))):
+            for counts in _count_orders(k, c):
                 u = np.concatenate([np.full(m, (j + 0.5) / c) for j, m in enumerate(counts)])
                 v = np.concatenate([(np.arange(m) + 0.5) / m for m in counts])
                 a, b = (v, u) if swap else (u, v)

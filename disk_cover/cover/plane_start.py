@@ -160,7 +160,11 @@ def pattern_cover(
     if k < 3 or work.instance.n == 0:
         return None
     layouts = column_layouts(np.asarray(work.instance.users), k)
-    misses = [verify(work.instance, x, d2d=work.d2d).n_unserved for x in layouts]
+    misses = []
+    for x in layouts:
+        if deadline is not None and time.perf_counter() >= deadline:
+            return None
+        misses.append(verify(work.instance, x, d2d=work.d2d).n_unserved)
     for i in np.argsort(misses, kind="stable")[:patterns]:
         if deadline is not None and time.perf_counter() >= deadline:
             return None

@@ -12,7 +12,7 @@ import pytest
 from disk_cover import Instance, verify
 from disk_cover.cover import upper as upper_mod
 from disk_cover.cover.budget import Budget
-from disk_cover.cover.patterns import column_layouts
+from disk_cover.cover.patterns import MAX_ORDERS, column_layouts
 from disk_cover.cover.plane_start import WorkingSet, pattern_cover
 from disk_cover.cover.upper import UpperSearch
 from disk_cover.instance.generate import hppp
@@ -35,6 +35,16 @@ def test_column_layouts_spread_k_points_in_balanced_columns_both_ways() -> None:
     assert any(np.allclose(x, want) for x in layouts[:half])
     assert not any(np.allclose(x, want) for x in layouts[half:])
     np.testing.assert_array_equal(np.vstack(column_layouts(users, 11)), np.vstack(layouts))  # fixed order
+
+
+def test_column_layouts_are_capped_for_many_stops() -> None:
+    # every order of the counts up to MAX_ORDERS per column count (k = 11: all 157 per side;
+    # enumerating the permutations of the counts took minutes from k = 14)
+    users = np.array([[0.0, 0.0], [1000.0, 1000.0]])
+    assert len(column_layouts(users, 11)) == 2 * 157
+    layouts = column_layouts(users, 30)
+    assert len(layouts) == len({x.tobytes() for x in layouts})
+    assert 2 * 28 < len(layouts) <= 2 * 28 * MAX_ORDERS and all(x.shape == (30, 2) for x in layouts)
 
 
 def dense(n: int = 500, side: float = 1000.0, radius: float = 400.0) -> Instance:
