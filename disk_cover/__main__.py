@@ -1,34 +1,6 @@
-"""``python -m disk_cover FILE...``: check instance files and say what each holds.
+"""``python -m disk_cover COMMAND ...``: see :mod:`disk_cover.commands`."""
 
-Exit status 0 when every file is a valid instance, 2 (with one line on stderr per bad file)
-otherwise.
-"""
-
-from __future__ import annotations
-
-from collections.abc import Sequence
-
-from disk_cover.cli import ArgumentParser, InstanceFiles, run
-
-PROG = "python -m disk_cover"
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    p = ArgumentParser(prog=PROG, description="Check instance files.")
-    p.add_argument("files", nargs="+")
-    args = p.parse_args(argv)
-    files = InstanceFiles(PROG, args.files)
-    for path, inst in files:
-        r = (
-            f"R={inst.radius:g} m"
-            if inst.user_radii is None
-            else f"radii {inst.radii.min():g}-{inst.radii.max():g} m"
-        )
-        print(
-            f"{path}: {inst.n} users, {len(inst.pairs)} pairs, {r}, H={inst.altitude:g} m, S={inst.area / 1e6:g} km^2"
-        )
-    return 2 if files.bad else 0
-
+from disk_cover.commands import main
 
 if __name__ == "__main__":
-    raise SystemExit(run(main, PROG))
+    raise SystemExit(main())

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import bench.compare
-import disk_cover.__main__
+import disk_cover.commands.check
 from disk_cover.cli import run
 
 GOOD = {"schema": 1, "users": [[10.0, 10.0], [20.0, 30.0]], "radius": 50.0, "pairs": [[0, 1]]}
@@ -35,9 +35,9 @@ CASES = [
 
 
 def _run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
-    """(exit status, stdout, stderr) of ``python -m disk_cover ARGS`` or, when the first
+    """(exit status, stdout, stderr) of ``python -m disk_cover check ARGS`` or, when the first
     argument is "bench.compare", of ``python -m bench.compare ARGS[1:]``."""
-    module = bench.compare if args[0] == "bench.compare" else disk_cover.__main__
+    module = bench.compare if args[0] == "bench.compare" else disk_cover.commands.check
     argv = list(args[1:] if args[0] == "bench.compare" else args)
     try:
         code = run(module.main, module.PROG, argv)
