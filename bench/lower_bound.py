@@ -14,7 +14,7 @@ from bench.methods import Cover
 from disk_cover.errors import InternalError
 from disk_cover.instance.model import Instance
 
-__all__ = ["LP_MAX_USERS", "proven_lower_bound"]
+__all__ = ["LENGTH_BOUND_MAX_USERS", "LP_MAX_USERS", "proven_length_bound", "proven_lower_bound"]
 
 LP_MAX_USERS = 300
 """The LP bound (and its certificate check over every exact candidate) runs up to this many
@@ -47,3 +47,31 @@ def proven_lower_bound(
         if best is None or value > best:
             best, why = value, name
     return best, why
+
+
+LENGTH_BOUND_MAX_USERS = 20_000
+"""Without the trajectory method, the length bound is computed here up to this many users
+(above, its essential groups and branch-and-bound would cost more than the run)."""
+
+
+def proven_length_bound(
+    instance: Instance, d2d: bool, covers: dict[str, Cover], upper: float | None
+) -> float | None:
+    """The best proven lower bound (metres) on any open covering trajectory from the origin:
+    the trajectory method's when it ran, else ``length_lower_bound`` over the instance's
+    targets (its certificate checked there) with the trajectory's deterministic node budget,
+    pruned by ``upper`` (the shortest verified path). None above LENGTH_BOUND_MAX_USERS
+    users without the trajectory method."""
+    found = [c.length_bound for c in covers.values() if c.length_bound is not None]
+    if found:
+        return max(found)
+    if instance.n > LENGTH_BOUND_MAX_USERS:
+        return None
+    from disk_cover.path.length_bounds import length_lower_bound
+    from disk_cover.path.targets import targets_of
+    from disk_cover.path.trajectory import BOUND_NODES
+
+    t = targets_of(instance, d2d)
+    lb = length_lower_bound(t.origin, t.centres, t.radii, groups=t.group, closed=False,
+                            node_limit=BOUND_NODES, upper=upper)
+    return float(lb.value)

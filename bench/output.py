@@ -7,23 +7,30 @@ Files in the output folder, each written atomically:
     results.json    every finished row (rewritten after each instance)
     results.csv     the same, CSV
     results.md      the same, a Markdown table
-    summary.md      per (method, mode) means
+    summary.md      per (method, mode) means, over the verified rows only
+    plans/          one plan file (disk_cover.planfile) per (instance, method, mode)
+    run.json        what produced the run (disk_cover.runinfo)
+
+File names made from input (instance and method names) go through :func:`safe_stem`, so
+that no name can put a file outside the folder.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
 import sys
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from bench.evaluate import Row
-from bench.guard import row_passes
+from bench.guard import offences
 from bench.methods import METHODS
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text, write_json_csv
@@ -44,24 +51,50 @@ COLUMNS = [
     "instance", "method", "mode", "users", "stops", "lower_bound", "sp_ratio", "path_length",
     "path_method", "path_ratio", "path_lower_bound", "path_gap", "energy_kj", "mission_s",
     "own_length", "path_opt", "own_path_ratio", "runtime_s",
-    "verified", "status", "note",
+    "verified", "status", "note", "unserved", "own_energy_kj", "claimed_bound",
 ]  # fmt: skip
 FILES = ("results.jsonl", "results.json", "results.csv", "results.md", "summary.md")
 SUMMARY_COLUMNS = [
-    "method", "mode", "instances", "mean_stops", "mean_sp_ratio", "max_sp_ratio",
-    "mean_path_ratio", "mean_path_gap", "mean_energy_kj", "mean_runtime_s", "all_verified",
+    "method", "mode", "instances", "verified", "mean_stops", "mean_sp_ratio", "max_sp_ratio",
+    "mean_own_length", "mean_path_length", "mean_path_ratio", "mean_path_gap", "mean_energy_kj",
+    "mean_runtime_s", "all_verified",
 ]  # fmt: skip
 
 
 def check_writable(folder: Path, option: str = "--out") -> None:
-    """Create ``folder`` and write a probe file there, or raise ParameterError naming it."""
+    """Raise ParameterError naming ``option`` unless files can be written in ``folder``; a
+    missing folder must be creatable (its nearest existing parent writable). Nothing is left
+    behind: an existing folder gets a probe file that is removed, a missing one is not made."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise ParameterError(option, str(folder), "is not a folder")
+    if not folder.exists():
+        parent = folder.parent
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+            raise ParameterError(option, str(folder), f"cannot create it ({parent} is not a writable folder)")
+        return
     try:
-        folder.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
         raise ParameterError(option, str(folder), f"cannot write there ({exc.strerror or exc})") from None
+
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9._+-]+")
+
+
+def safe_stem(name: str, limit: int = 80) -> str:
+    """A file-name stem made from ``name``: runs of characters other than letters, digits and
+    ``. _ + -`` become ``_``, no leading dot, at most ``limit`` characters; a stem that had
+    to change gets 8 hex digits of the name's sha256, so different names stay apart."""
+    stem = _UNSAFE.sub("_", name).lstrip(".") or "_"
+    if stem == name and len(stem) <= limit:
+        return stem
+    digest = hashlib.sha256(name.encode("utf-8", "surrogatepass")).hexdigest()[:8]
+    return f"{stem[: limit - 9]}-{digest}"
 
 
 class RowLog:
@@ -118,30 +151,36 @@ def _mean(values: list[float]) -> float | None:
 
 
 def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:
-    """Per (method, mode): instances, mean SPs, mean and max SP ratio, mean path ratio, mean
-    seconds, and whether every row verified."""
+    """Per (method, mode): instances, verified rows, and over the verified rows only (an
+    unverified plan enters no mean): mean SPs, mean and max SP ratio, mean own and toolkit
+    path lengths, mean path ratio and gap, mean energy and seconds; and whether every row
+    verified."""
     order = list(METHODS)
     keys = sorted(
         {(r.method, r.mode) for r in rows},
-        key=lambda k: (order.index(k[0]) if k[0] in order else len(order), k[1]),
+        key=lambda k: (order.index(k[0]) if k[0] in order else len(order), k[0], k[1]),
     )
     out = []
     for method, mode in keys:
-        rs = [r for r in rows if r.method == method and r.mode == mode]
+        every = [r for r in rows if r.method == method and r.mode == mode]
+        rs = [r for r in every if r.verified]
         sp = [r.sp_ratio for r in rs if r.sp_ratio is not None]
         out.append(
             {
                 "method": method,
                 "mode": mode,
-                "instances": len(rs),
-                "mean_stops": float(np.mean([r.stops for r in rs])),
+                "instances": len(every),
+                "verified": len(rs),
+                "mean_stops": _mean([r.stops for r in rs]),
                 "mean_sp_ratio": _mean(sp),
                 "max_sp_ratio": float(np.max(sp)) if sp else None,
+                "mean_own_length": _mean([r.own_length for r in rs]),
+                "mean_path_length": _mean([r.path_length for r in rs]),
                 "mean_path_ratio": _mean([r.path_ratio for r in rs if r.path_ratio is not None]),
                 "mean_path_gap": _mean([r.path_gap for r in rs if r.path_gap is not None]),
-                "mean_energy_kj": float(np.mean([r.energy_kj for r in rs])),
-                "mean_runtime_s": float(np.mean([r.runtime_s for r in rs])),
-                "all_verified": all(r.verified for r in rs),
+                "mean_energy_kj": _mean([r.energy_kj for r in rs]),
+                "mean_runtime_s": _mean([r.runtime_s for r in rs]),
+                "all_verified": len(rs) == len(every),
             }
         )
     return out
@@ -160,9 +199,10 @@ def write_results(rows: Sequence[Row], out: Path) -> None:
 
 SHOWN = {
     "instance": "instance", "method": "method", "mode": "mode", "users": "n", "stops": "SPs",
-    "lower_bound": "LB", "sp_ratio": "SPs/LB", "path_length": "path m", "path_method": "path by",
+    "lower_bound": "LB", "sp_ratio": "SPs/LB", "own_length": "own m", "path_length": "toolkit m",
+    "path_method": "path by",
     "path_ratio": "path/best", "path_gap": "path gap", "energy_kj": "kJ",
-    "own_path_ratio": "own/opt", "runtime_s": "s", "verified": "ok",
+    "runtime_s": "s", "verified": "ok",
     "status": "status",
 }  # fmt: skip
 LEFT = ("instance", "method", "mode", "path_method", "status")
@@ -178,13 +218,46 @@ def print_table(rows: Sequence[Row], out: Path) -> None:
         table.add_column(
             head, no_wrap=key in ("instance", "method"), justify="left" if key in LEFT else "right"
         )
+    bad = {id(r) for r, _ in offences(rows)}
     for i, r in enumerate(rows):
         nxt = rows[i + 1] if i + 1 < len(rows) else None
         rec = r.record()
         table.add_row(
             *(_fmt(rec[k], k) for k in SHOWN),
-            style=None if row_passes(r) else "bold red",
+            style="bold red" if id(r) in bad else None,
             end_section=nxt is not None and (nxt.instance, nxt.mode) != (r.instance, r.mode),
         )
     # piped to a file or another program, rich would squeeze the table into 80 columns
     Console(width=None if sys.stdout.isatty() else 240).print(table)
+
+
+
+def plan_file_name(instance: str, method: str, mode: str) -> str:
+    """``<instance>__<method>__<mode>.json``, each part a :func:`safe_stem`."""
+    return f"{safe_stem(instance)}__{safe_stem(method)}__{safe_stem(mode)}.json"
+
+
+def write_plans(folder: Path, instance: Any, mode: str, covers: Mapping[str, Any],
+                pathed: Mapping[str, Any], rows: Sequence[Row], ref: Mapping[str, str],
+                hover: Any) -> None:
+    """One plan file per row of one (instance, mode) in ``folder``: the method's SPs in its
+    own order (``order`` when it has one), the toolkit's path in ``refined``, the hover
+    seconds per stop of that path, and the row's figures in ``meta``."""
+    from disk_cover.energy.mission import hover_times
+    from disk_cover.planfile import PlanFile, save_plan
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for row in rows:
+        if row.method not in pathed:
+            continue  # FAILED: nothing to save
+        cover, (p, _) = covers[row.method], pathed[row.method]
+        stops = np.asarray(cover.stops, dtype=np.float64)
+        plan = PlanFile(
+            stops=stops,
+            order=np.arange(stops.shape[0], dtype=np.int64) if cover.own_order else None,
+            mode=mode, method=row.method, instance=dict(ref),
+            refined=np.asarray(p.stops, dtype=np.float64),
+            hover_s=hover_times(instance, p.stops, hover, d2d=mode == "d2d"),
+            meta={k: v for k, v in row.record().items() if k not in ("instance", "method", "mode")},
+        )
+        save_plan(folder / plan_file_name(row.instance, row.method, mode), plan)

@@ -44,7 +44,7 @@ from disk_cover.energy import (
     build_front,
     mission,
 )
-from disk_cover.energy.mission import Hover
+from disk_cover.energy.mission import hover_from_args
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text
 from disk_cover.instance.model import Instance
@@ -202,21 +202,6 @@ def _parser() -> ArgumentParser:
     p.add_argument("--demand-mbit", type=float, default=None,
                    help=f"per-user demand in Mbit for the hover rule (default {DEFAULT_HOVER.bits / 1e6:g})")
     return p
-
-
-def hover_from_args(hover_s: float | None, demand_mbit: float | None) -> Hover:
-    """The hover rule of ``--hover-s`` / ``--demand-mbit`` (at most one of the two)."""
-    if hover_s is not None and demand_mbit is not None:
-        raise ParameterError("--hover-s", hover_s, "give --hover-s or --demand-mbit, not both")
-    if hover_s is not None:
-        if not (math.isfinite(hover_s) and hover_s >= 0):
-            raise ParameterError("--hover-s", hover_s, "must be a number >= 0 (seconds)")
-        return float(hover_s)
-    if demand_mbit is not None:
-        if not (math.isfinite(demand_mbit) and demand_mbit > 0):
-            raise ParameterError("--demand-mbit", demand_mbit, "must be a number > 0")
-        return ServiceDemand(bits=demand_mbit * 1e6)
-    return DEFAULT_HOVER
 
 
 def main(argv: Sequence[str] | None = None) -> int:

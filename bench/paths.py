@@ -21,7 +21,7 @@ from disk_cover.path.plan import path_length, plan_path
 from disk_cover.status import Status
 from disk_cover.verify import verify
 
-__all__ = ["EXACT_PATH_MAX", "ORTOOLS_MAX_STOPS", "Pathed", "best_path"]
+__all__ = ["EXACT_PATH_MAX", "ORTOOLS_MAX_STOPS", "Pathed", "best_path", "own_path"]
 
 ORTOOLS_MAX_STOPS = 2000
 """OR-Tools runs for SP sets up to this size (above, the nearest rule and the method's own
@@ -43,6 +43,7 @@ class Pathed:
     own_length: the method's own trajectory (the nearest rule for covers without one).
     path_opt: the proven optimal open path through the unrefined SPs, or None.
     runtime: seconds spent on paths.
+    own_stops: the SPs in the method's own order (the nearest rule's for covers without one).
     """
 
     stops: NDArray[np.float64]
@@ -51,6 +52,7 @@ class Pathed:
     own_length: float
     path_opt: float | None
     runtime: float
+    own_stops: NDArray[np.float64]
 
 
 Option = tuple[float, str, NDArray[np.int64]]
@@ -98,4 +100,18 @@ def best_path(instance: Instance, d2d: bool, cover: Cover, path_time_limit: floa
         ref_len = path_length(instance.origin, refined)
         if ref_len < length - 1e-9 and verify(instance, refined, d2d=d2d).all_served:
             length, name, chosen = ref_len, "refined", refined
-    return Pathed(chosen, length, name, own_length, path_opt, time.perf_counter() - t0)
+    own = options[0]
+    return Pathed(chosen, length, name, own_length, path_opt, time.perf_counter() - t0,
+                  cover.stops[own[2]])
+
+
+def own_path(instance: Instance, cover: Cover) -> Pathed:
+    """The method's own path only (its order, or the nearest rule's): what an unverified
+    plan is flown along; nothing is refined or searched for it."""
+    t0 = time.perf_counter()
+    if cover.own_order or cover.stops.shape[0] == 0:
+        stops, name = cover.stops, "own"
+    else:
+        stops, name = cover.stops[plan_path(instance.origin, cover.stops, method="nearest").order], "nearest"
+    length = path_length(instance.origin, stops)
+    return Pathed(stops, length, name, length, None, time.perf_counter() - t0, stops)

@@ -104,9 +104,8 @@ def run_task(task: Task) -> dict[str, Any]:
             modes=(task.mode,),
             time_limit=task.time_limit,
             path_time_limit=task.path_time_limit,
-            threads=None,
-            figures=None,
             seed=task.seed,
+            path_bound=False,  # a task per method: the sweep reports no path gap
         )
         (row,) = evaluate_instance(instance, settings)
     except Exception as exc:

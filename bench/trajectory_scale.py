@@ -72,7 +72,7 @@ def baseline_case(
 
     inst = load_instance(path)
     t0 = time.monotonic()
-    cover = run_method(method, inst, d2d, 60.0 if time_limit is None else time_limit, None, seed)
+    cover = run_method(method, inst, d2d, 60.0 if time_limit is None else time_limit, seed)
     pathed = best_path(inst, d2d, cover, None)
     ok = verify(inst, pathed.stops, d2d=d2d).all_served
     return {"method": method, "stops": int(pathed.stops.shape[0]), "length": pathed.length,

@@ -14,7 +14,8 @@ from typing import NoReturn
 from disk_cover.errors import DiskCoverError
 from disk_cover.instance.model import Instance, load_instance
 
-__all__ = ["ArgumentParser", "InstanceFiles", "run", "fail", "report", "EXIT_BAD_INPUT"]
+__all__ = ["ArgumentParser", "InstanceFiles", "run", "fail", "report", "comma_list",
+           "EXIT_BAD_INPUT"]
 
 EXIT_BAD_INPUT = 2
 
@@ -47,6 +48,31 @@ class InstanceFiles:
                 self.bad += 1
                 continue
             yield path, instance
+
+
+def comma_list(
+    option: str, known: Sequence[str] | None = None, item: Callable[[str], object] = str
+) -> Callable[[str], list[object]]:
+    """An argparse ``type`` for the one list convention: comma-separated items (``a,b``),
+    each converted by ``item`` (``int``, ``float``, ...) and, with ``known``, one of those;
+    a bad item is a one-line error naming ``option``."""
+
+    def parse(text: str) -> list[object]:
+        parts = [t.strip() for t in text.split(",") if t.strip()]
+        if not parts:
+            raise argparse.ArgumentTypeError(f"{option} must name at least one")
+        out = []
+        for t in parts:
+            if known is not None and t not in known:
+                raise argparse.ArgumentTypeError(f"{option}: unknown {t!r} (known: {', '.join(known)})")
+            try:
+                out.append(item(t))
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"{option}: {t!r} is not a valid {getattr(item, '__name__', 'value')}") from None
+        return out
+
+    parse.__name__ = "list"
+    return parse
 
 
 class ArgumentParser(argparse.ArgumentParser):

@@ -19,6 +19,8 @@ class Status(enum.Enum):
     INFEASIBLE   the problem has no answer (for example a user no stop point can serve).
     INCOMPLETE   a heuristic's answer does not serve every user; it says so rather than
                  report coverage it does not have.
+    FAILED       the method raised an error and returned nothing (bench rows only: the
+                 error is in the row's note).
     """
 
     OPTIMAL = "OPTIMAL"
@@ -26,6 +28,7 @@ class Status(enum.Enum):
     TIME_LIMIT = "TIME_LIMIT"
     INFEASIBLE = "INFEASIBLE"
     INCOMPLETE = "INCOMPLETE"
+    FAILED = "FAILED"
 
     def __str__(self) -> str:
         return self.name

@@ -47,6 +47,7 @@ from disk_cover.status import Status
 from disk_cover.verify import as_stops, verify
 
 __all__ = [
+    "hover_from_args",
     "DEFAULT_HOVER",
     "PAPER_SNR_REF_DB",
     "Mission",
@@ -340,3 +341,19 @@ def mission_columns(
     hover), from :func:`mission` with these settings (open path)."""
     m = mission(instance, stops_in_order, speed=speed, hover_s=hover_s, d2d=d2d, model=model)
     return {"energy_kj": m.energy_kj, "mission_s": m.mission_s}
+
+
+def hover_from_args(hover_s: float | None, demand_mbit: float | None) -> Hover:
+    """The hover rule of the command line's ``--hover-s`` / ``--demand-mbit`` (at most one of
+    the two; neither: DEFAULT_HOVER)."""
+    if hover_s is not None and demand_mbit is not None:
+        raise ParameterError("--hover-s", hover_s, "give --hover-s or --demand-mbit, not both")
+    if hover_s is not None:
+        if not (math.isfinite(hover_s) and hover_s >= 0):
+            raise ParameterError("--hover-s", hover_s, "must be a number >= 0 (seconds)")
+        return float(hover_s)
+    if demand_mbit is not None:
+        if not (math.isfinite(demand_mbit) and demand_mbit > 0):
+            raise ParameterError("--demand-mbit", demand_mbit, "must be a number > 0")
+        return ServiceDemand(bits=demand_mbit * 1e6)
+    return DEFAULT_HOVER

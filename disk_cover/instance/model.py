@@ -289,13 +289,17 @@ def load_instance(path: str | os.PathLike[str]) -> Instance:
         raise InstanceError(
             source, "<file>", source, f"cannot read: {getattr(exc, 'strerror', None) or exc}"
         ) from None
+    return Instance.from_dict(parse_json_text(source, text), source=source, name=p.stem)
+
+
+def parse_json_text(source: str, text: str) -> Any:
+    """Parsed JSON of a file's ``text``; InstanceError naming ``source`` when malformed."""
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise InstanceError(
             source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}"
         ) from None
-    return Instance.from_dict(data, source=source, name=p.stem)
 
 
 def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:

@@ -75,9 +75,9 @@ def test_compare_on_small_instances(tmp_path: Path, capsys: pytest.CaptureFixtur
         )
 
 
-def _lying_method(instance, d2d, time_limit, threads, seed):  # type: ignore[no-untyped-def]
+def _lying_method(instance, *, d2d, seed, time_limit):  # type: ignore[no-untyped-def]
     # one SP at the origin: too few, and it serves almost nobody
-    return methods.Cover(np.array([instance.origin]), True, Status.FEASIBLE, None, 0.0, "")
+    return np.array([instance.origin])
 
 
 def _args(files: list[Path], out: Path, method: str = "greedy") -> list[str]:
@@ -87,21 +87,39 @@ def _args(files: list[Path], out: Path, method: str = "greedy") -> list[str]:
     ]  # fmt: skip
 
 
-def test_guard_names_rows_below_bound_or_unverified(
+def _swap(monkeypatch: pytest.MonkeyPatch, name: str, func: Callable[..., object]) -> None:
+    monkeypatch.setitem(methods.METHODS, name, methods.MethodSpec(name, func, "test"))  # type: ignore[arg-type]
+
+
+def test_an_infeasible_plan_is_reported_never_a_reference(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.setitem(methods.METHODS, "greedy", _lying_method)
     f = small_files()[0]
-    code = compare.main(_args([f], tmp_path, "milp-exact,greedy"))
+    code = compare.main(_args([f], tmp_path / "ref", "milp-exact,greedy"))
+    assert code == 0
+    ref = {r["method"]: r for r in json.loads((tmp_path / "ref" / "results.json").read_text())}
+    capsys.readouterr()
+    methods.register("liar", _lying_method)
+    try:
+        code = compare.main(_args([f], tmp_path / "run", "milp-exact,greedy,liar"))
+    finally:
+        methods.METHODS.pop("liar")
     err = capsys.readouterr().err
     assert code == 1
-    assert (
-        f"{f.stem} greedy strict" in err
-        and "below the proven lower bound" in err
-        and "unserved" in err
-    )
-    rows = json.loads((tmp_path / "results.json").read_text())
-    assert [r["verified"] for r in rows] == [True, False]
+    assert f"{f.stem} liar strict: INFEASIBLE" in err and "unserved" in err
+    rows = {r["method"]: r for r in json.loads((tmp_path / "run" / "results.json").read_text())}
+    liar = rows.pop("liar")
+    assert liar["status"] == "INFEASIBLE" and not liar["verified"]
+    inst = load_instance(f)  # strict: a user is served when within its radius of the origin
+    far = np.linalg.norm(inst.users - inst.origin, axis=1) > inst.radii
+    assert liar["unserved"] == int(far.sum())
+    assert liar["unserved"] > 0 and liar["sp_ratio"] is None and liar["path_gap"] is None
+    assert liar["path_length"] < min(r["path_length"] for r in rows.values())  # short, and no reference
+    for name, r in rows.items():  # every other row and reference is unchanged
+        for key in ("stops", "lower_bound", "path_length", "path_ratio", "path_gap", "energy_kj"):
+            assert r[key] == ref[name][key], (name, key)
+    plan = tmp_path / "run" / "plans" / f"{f.stem}__liar__strict.json"
+    assert json.loads(plan.read_text())["meta"]["status"] == "INFEASIBLE"
 
 
 def test_guard_function() -> None:
@@ -112,69 +130,70 @@ def test_guard_function() -> None:
     assert len(compare.guard([row])) == 1
     row.stops = 3
     assert compare.guard([row]) == []
-    row.verified = False
+    row.verified, row.unserved = False, 2
     assert len(compare.guard([row])) == 1
-    row.verified = True
+    row.verified, row.unserved = True, 0
     row.path_lower_bound = 10.5  # a path shorter than a proven trajectory bound is a bug
     (line,) = compare.guard([row])
     assert "below the proven trajectory bound" in line
     row.path_lower_bound = 10.0
     assert compare.guard([row]) == []
     assert compare.Row.from_record(row.record()) == row
-    # a heuristic that says it serves not everyone (and verify agrees) claims no cover
-    row.verified, row.status, row.stops = False, Status.INCOMPLETE, 1
-    assert compare.guard([row]) == []
-    row.status = Status.FEASIBLE  # the same SPs claimed as a cover: an offence
-    assert len(compare.guard([row])) == 2
+    row.claimed_bound = 4  # a claimed bound above a verified plan's 3 SPs is refuted
+    assert "claims at least 4 SPs" in compare.guard([row])[0]
+    row.claimed_bound = None
+    # a heuristic that says it serves not everyone is honest, but still no plan: exit 1
+    row.verified, row.status, row.stops, row.unserved = False, Status.INCOMPLETE, 1, 3
+    (line,) = compare.guard([row])
+    assert "INCOMPLETE" in line and "3 of 5 users unserved" in line
 
 
-def _failing_on(name: str, exc: BaseException) -> Callable[..., methods.Cover]:
-    greedy = methods.METHODS["greedy"]
+def _failing_on(name: str, exc: BaseException) -> Callable[..., object]:
+    greedy = methods.BUILTIN["greedy"].func
 
-    def method(instance, d2d, time_limit, threads, seed):  # type: ignore[no-untyped-def]
+    def method(instance, *, d2d, seed, time_limit):  # type: ignore[no-untyped-def]
         if instance.name == name:
             raise exc
-        return greedy(instance, d2d, time_limit, threads, seed)
+        return greedy(instance, d2d=d2d, seed=seed, time_limit=time_limit)
 
     return method
 
 
-@pytest.mark.parametrize(
-    ("exc", "code", "word"), [(KeyboardInterrupt(), 130, "interrupted"), (RuntimeError("bug"), 1, "FAILED")]
-)
-def test_an_interrupted_or_failing_run_keeps_the_finished_rows(
-    tmp_path: Path,
-    monkeypatch: pytest.MonkeyPatch,
-    capsys: pytest.CaptureFixture[str],
-    exc: BaseException,
-    code: int,
-    word: str,
+def test_an_interrupted_run_keeps_the_finished_rows(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     files = small_files()[:3]
-    monkeypatch.setitem(methods.METHODS, "greedy", _failing_on(files[1].stem, exc))
-    assert compare.main(_args(files, tmp_path)) == code
+    _swap(monkeypatch, "greedy", _failing_on(files[1].stem, KeyboardInterrupt()))
+    assert compare.main(_args(files, tmp_path)) == 130
     err = capsys.readouterr().err.strip().splitlines()
-    kept = [line for line in err if word in line and "kept" in line]
-    assert len(kept) == 1 and f"{tmp_path}/results.jsonl" in kept[0], err
-    if code == 130:  # nothing after the interrupt: the first instance only, one line
-        assert len(err) == 1 and "kept 1 rows of 1 finished instance " in err[0], err
-        expected = [files[0].stem]
-    else:  # the failing instance is named, the others go on
-        assert any(f"FAILED: {files[1]}: RuntimeError: bug" in line for line in err), err
-        expected = [files[0].stem, files[2].stem]
+    assert len(err) == 1 and "interrupted" in err[0] and "kept 1 rows of 1 finished instance " in err[0], err
+    assert f"{tmp_path}/results.jsonl" in err[0]
     rows = json.loads((tmp_path / "results.json").read_text())
-    assert [r["instance"] for r in rows] == expected
-    assert [r["instance"] for r in _jsonl(tmp_path / "results.jsonl")] == expected
-    assert all(r["verified"] and r["method"] == "greedy" for r in rows)
+    assert [r["instance"] for r in rows] == [files[0].stem]
+    assert [r["instance"] for r in _jsonl(tmp_path / "results.jsonl")] == [files[0].stem]
+    run_json = json.loads((tmp_path / "run.json").read_text())
+    assert run_json["exit"] == 130 and run_json["end"] is not None
+
+
+def test_a_failing_method_gets_failed_rows_and_the_others_go_on(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    files = small_files()[:3]
+    _swap(monkeypatch, "greedy", _failing_on(files[1].stem, RuntimeError("bug")))
+    assert compare.main(_args(files, tmp_path)) == 1
+    err = capsys.readouterr().err
+    assert f"{files[1].stem} greedy strict: FAILED: RuntimeError: bug" in err
+    rows = json.loads((tmp_path / "results.json").read_text())
+    assert [r["instance"] for r in rows] == [f.stem for f in files]
+    assert [r["status"] for r in rows] == ["FEASIBLE", "FAILED", "FEASIBLE"]
+    assert rows[0]["verified"] and rows[2]["verified"] and not rows[1]["verified"]
 
 
 def test_an_output_folder_that_cannot_be_written_stops_before_any_work(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     calls: list[str] = []
-    monkeypatch.setitem(
-        methods.METHODS, "greedy", lambda instance, *a: calls.append(instance.name)
-    )
+    _swap(monkeypatch, "greedy", lambda instance, **k: calls.append(instance.name))
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")
     with pytest.raises(SystemExit) as stop:

@@ -68,19 +68,22 @@ def test_check_command_good_file(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert code == 0 and "2 users, 1 pairs" in out
 
 
-def test_compare_reports_bad_file_and_goes_on(
+def test_compare_refuses_a_bad_file_before_any_work(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({**GOOD, "radius": -2}))
     good = tmp_path / "good.json"
     good.write_text(json.dumps(GOOD))
-    code, out, err = _run(
-        capsys, "bench.compare", "--instances", str(bad), str(good), "--out", str(tmp_path / "out")
-    )
-    assert code == 2
-    lines = [line for line in err.strip().splitlines() if line.strip()]
-    assert len(lines) == 1 and str(bad) in lines[0] and "'radius'" in lines[0] and "-2" in lines[0]
-    assert "Traceback" not in err
-    assert "good" in out
-    assert json.loads((tmp_path / "out" / "results.json").read_text())[0]["instance"] == "good"
+    out_dir = tmp_path / "out"
+    out_dir.mkdir()
+    (out_dir / "results.json").write_text("[earlier rows]")
+    before = {p.name: p.read_bytes() for p in out_dir.iterdir()}
+    for files in ([str(good), str(bad)], [str(good), str(tmp_path / "typo.json")]):
+        code, out, err = _run(capsys, "bench.compare", "--instances", *files, "--out", str(out_dir))
+        assert code == 2
+        lines = [line for line in err.strip().splitlines() if line.strip()]
+        assert len(lines) == 1 and files[1] in lines[0] and "Traceback" not in err, err
+        assert out == ""  # no work done
+        assert {p.name: p.read_bytes() for p in out_dir.iterdir()} == before
+    assert "'radius'" in _run(capsys, "bench.compare", "--instances", str(bad), "--out", str(out_dir))[2]

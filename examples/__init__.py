@@ -1,0 +1,1 @@
+"""Examples that the docs quote and the tests run."""
