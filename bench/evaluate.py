@@ -32,7 +32,7 @@ from disk_cover.result import relative_gap
 from disk_cover.status import Status
 from disk_cover.verify import verify
 
-__all__ = ["MODES", "Row", "Settings", "evaluate", "evaluate_instance", "failed_rows", "ratio",
+__all__ = ["MODES", "Row", "Settings", "evaluate", "evaluate_instance", "evaluate_mode", "failed_rows", "ratio",
            "path_gap", "LENGTH_ATOL"]
 
 MODES = ("strict", "d2d")
@@ -219,13 +219,7 @@ def evaluate_instance(instance: Instance, settings: Settings,
     by ``ref``: its name, file and sha256)."""
     rows: list[Row] = []
     for mode in settings.modes:
-        d2d = mode == "d2d"
-        covers: dict[str, Cover | str] = {n: _run(instance, n, d2d, settings) for n in settings.methods}
-        for label, plan in _plans_for(instance, mode, settings):
-            covers[label] = _plan_cover(plan)
-        pathed = {n: _path(instance, d2d, c, settings) for n, c in covers.items()
-                  if isinstance(c, Cover)}
-        mode_rows = _mode_rows(instance, mode, covers, pathed, settings)
+        mode_rows, covers, pathed = evaluate_mode(instance, mode, settings)
         rows.extend(mode_rows)
         if settings.plans_dir is not None:
             from bench.output import write_plans
@@ -233,8 +227,19 @@ def evaluate_instance(instance: Instance, settings: Settings,
             write_plans(settings.plans_dir, instance, mode, covers, pathed, mode_rows,
                         ref or {"name": instance.name}, settings.hover)
         if settings.figures is not None and mode == settings.modes[0]:
-            _figure(instance, d2d, mode_rows, pathed, settings.figures)
+            _figure(instance, mode == "d2d", mode_rows, pathed, settings.figures)
     return rows
+
+
+def evaluate_mode(instance: Instance, mode: str, settings: Settings) -> tuple[
+        list[Row], dict[str, Cover | str], dict[str, tuple[Pathed, int]]]:
+    """The rows of one (instance, mode), with each method's Cover (or its error) and path."""
+    d2d = mode == "d2d"
+    covers: dict[str, Cover | str] = {n: _run(instance, n, d2d, settings) for n in settings.methods}
+    for label, plan in _plans_for(instance, mode, settings):
+        covers[label] = _plan_cover(plan)
+    pathed = {n: _path(instance, d2d, c, settings) for n, c in covers.items() if isinstance(c, Cover)}
+    return _mode_rows(instance, mode, covers, pathed, settings), covers, pathed
 
 
 def _path(instance: Instance, d2d: bool, cover: Cover, settings: Settings) -> tuple[Pathed, int]:

@@ -243,21 +243,29 @@ def write_plans(folder: Path, instance: Any, mode: str, covers: Mapping[str, Any
     """One plan file per row of one (instance, mode) in ``folder``: the method's SPs in its
     own order (``order`` when it has one), the toolkit's path in ``refined``, the hover
     seconds per stop of that path, and the row's figures in ``meta``."""
-    from disk_cover.energy.mission import hover_times
-    from disk_cover.planfile import PlanFile, save_plan
+    from disk_cover.planfile import save_plan
 
     folder.mkdir(parents=True, exist_ok=True)
     for row in rows:
-        if row.method not in pathed:
-            continue  # FAILED: nothing to save
-        cover, (p, _) = covers[row.method], pathed[row.method]
-        stops = np.asarray(cover.stops, dtype=np.float64)
-        plan = PlanFile(
-            stops=stops,
-            order=np.arange(stops.shape[0], dtype=np.int64) if cover.own_order else None,
-            mode=mode, method=row.method, instance=dict(ref),
-            refined=np.asarray(p.stops, dtype=np.float64),
-            hover_s=hover_times(instance, p.stops, hover, d2d=mode == "d2d"),
-            meta={k: v for k, v in row.record().items() if k not in ("instance", "method", "mode")},
-        )
-        save_plan(folder / plan_file_name(row.instance, row.method, mode), plan)
+        if row.method in pathed:  # a FAILED row has nothing to save
+            plan = plan_of(instance, mode, row, covers[row.method], pathed[row.method][0], ref, hover)
+            save_plan(folder / plan_file_name(row.instance, row.method, mode), plan)
+
+
+def plan_of(instance: Any, mode: str, row: Row, cover: Any, path: Any, ref: Mapping[str, str],
+            hover: Any) -> Any:
+    """The plan file of one row: the method's SPs in its own order (``order`` when it has
+    one), the toolkit's path in ``refined`` with its hover seconds per stop, and the row's
+    figures in ``meta``."""
+    from disk_cover.energy.mission import hover_times
+    from disk_cover.planfile import PlanFile
+
+    stops = np.asarray(cover.stops, dtype=np.float64)
+    return PlanFile(
+        stops=stops,
+        order=np.arange(stops.shape[0], dtype=np.int64) if cover.own_order else None,
+        mode=mode, method=row.method, instance=dict(ref),
+        refined=np.asarray(path.stops, dtype=np.float64),
+        hover_s=hover_times(instance, path.stops, hover, d2d=mode == "d2d"),
+        meta={k: v for k, v in row.record().items() if k not in ("instance", "method", "mode")},
+    )

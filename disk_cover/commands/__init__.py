@@ -15,6 +15,7 @@ stderr and exit status 2.
 from __future__ import annotations
 
 import importlib
+import inspect
 import sys
 from collections.abc import Sequence
 
@@ -53,7 +54,10 @@ def _usage() -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     if not args or args[0] in ("-h", "--help"):
-        print(_usage())
+        try:
+            print(_usage(), flush=True)
+        except BrokenPipeError:
+            _quiet_pipe()
         return 0 if args else EXIT_BAD_INPUT
     name, rest = args[0], args[1:]
     if name not in COMMANDS:
@@ -61,9 +65,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     module = importlib.import_module(COMMANDS[name][0])
     prog = f"{PROG} {name}"
-    return run(lambda a: module.main(a, prog=prog), prog, rest)
+    takes_prog = "prog" in inspect.signature(module.main).parameters
+    return run(lambda a: module.main(a, prog=prog) if takes_prog else module.main(a), prog, rest)
 
 
 def entry() -> None:
     """The console script ``disk-cover``."""
     raise SystemExit(main())
+
+
+def _quiet_pipe() -> None:
+    """A reader that closed the pipe early (``| head``) ends the output, not with a traceback."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())

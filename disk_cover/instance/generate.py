@@ -190,16 +190,14 @@ def dataset() -> list[Instance]:
 
 
 # ---------------------------------------------------------------------------- command line
-def _parser() -> ArgumentParser:
-    p = ArgumentParser(
-        prog="python -m disk_cover.instance.generate", description="Generate seeded instances."
-    )
+def _parser(prog: str) -> ArgumentParser:
+    p = ArgumentParser(prog=prog, description="Generate seeded instances.")
     sub = p.add_subparsers(dest="kind", required=True)
 
     def common(q: ArgumentParser, *, pairs: bool = True) -> None:
-        q.add_argument("--seed", type=int, required=True)
-        q.add_argument("--out", required=True, help="output JSON file")
-        q.add_argument("--name", default=None)
+        q.add_argument("--seed", type=int, required=True, help="the generator's seed")
+        q.add_argument("--out", required=True, metavar="FILE", help="output JSON file")
+        q.add_argument("--name", default=None, help="the instance's name (default: the file stem)")
         if pairs:
             q.add_argument("--pairs", action="store_true", help="D2D pairs")
         q.add_argument(
@@ -218,38 +216,54 @@ def _parser() -> ArgumentParser:
             nargs=4,
             default=list(PAPER_REGION),
             metavar=("XMIN", "YMIN", "XMAX", "YMAX"),
+            help=f"the region, metres (default {list(PAPER_REGION)}: the paper's 4 km^2)",
         )
-        q.add_argument("--radius", type=float, default=PAPER_RADIUS)
-        q.add_argument("--altitude", type=float, default=DEFAULT_ALTITUDE)
-        q.add_argument("--origin", type=float, nargs=2, default=[0.0, 0.0])
-        q.add_argument("--d2d-range", type=float, nargs=2, default=[10.0, 50.0])
+        q.add_argument("--radius", type=float, default=PAPER_RADIUS, metavar="M",
+                       help=f"coverage radius R, metres (default {PAPER_RADIUS:g}, the paper's)")
+        q.add_argument("--altitude", type=float, default=DEFAULT_ALTITUDE, metavar="M",
+                       help=f"UAV altitude H, metres (default {DEFAULT_ALTITUDE:g})")
+        q.add_argument("--origin", type=float, nargs=2, default=[0.0, 0.0], metavar=("X", "Y"),
+                       help="the UAV's start, metres (default 0 0)")
+        q.add_argument("--d2d-range", type=float, nargs=2, default=[10.0, 50.0], metavar=("LO", "HI"),
+                       help="D2D partner distance, metres, uniform in [LO, HI] (default 10 50)")
 
     q = sub.add_parser("hppp", help="homogeneous Poisson users")
     q.add_argument("--density", type=float, required=True, help="users per m^2")
     common(q)
     geometry(q)
     q = sub.add_parser("thomas", help="Thomas-clustered users")
-    q.add_argument("--parent-density", type=float, required=True)
-    q.add_argument("--mean-offspring", type=float, required=True)
-    q.add_argument("--sigma", type=float, required=True)
+    q.add_argument("--parent-density", type=float, required=True, help="cluster centres per m^2")
+    q.add_argument("--mean-offspring", type=float, required=True, help="mean users per cluster")
+    q.add_argument("--sigma", type=float, required=True, metavar="M", help="cluster spread, metres")
     common(q)
     geometry(q)
     q = sub.add_parser("paper", help="the paper's setting")
-    q.add_argument("--n-pairs", type=int, default=20)
-    q.add_argument("--distribution", choices=["hppp", "clustered"], default="hppp")
-    q.add_argument("--no-pairs", action="store_true")
+    q.add_argument("--n-pairs", type=int, default=20, help="D2D pairs (default 20, the paper's)")
+    q.add_argument("--distribution", choices=["hppp", "clustered"], default="hppp",
+                   help="user distribution (default hppp)")
+    q.add_argument("--no-pairs", action="store_true", help="users without D2D pairs")
     common(q, pairs=False)
     q = sub.add_parser("large", help="about N users in the paper's square (scale preset)")
-    q.add_argument("--process", choices=list(LARGE_PROCESSES), default="hppp")
+    q.add_argument("--process", choices=list(LARGE_PROCESSES), default="hppp", help="point process (default hppp)")
     q.add_argument("--n", type=int, required=True, help="users (about)")
     common(q, pairs=True)
     q = sub.add_parser("dataset", help="write the committed data/ set")
-    q.add_argument("--out", required=True, help="output folder")
+    q.add_argument("--out", required=True, metavar="DIR", help="output folder")
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+PROG = "python -m disk_cover generate"
+
+
+def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
+    from bench.output import check_writable
+    from disk_cover.commands.common import check_out_file
+
+    args = _parser(prog).parse_args(argv)
+    if args.kind == "dataset":
+        check_writable(Path(args.out))
+    else:
+        check_out_file(args.out)
     if args.kind == "dataset":
         folder = Path(args.out)
         folder.mkdir(parents=True, exist_ok=True)
@@ -286,4 +300,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(run(main, "python -m disk_cover.instance.generate"))
+    raise SystemExit(run(main, PROG))

@@ -300,6 +300,10 @@ def parse_json_text(source: str, text: str) -> Any:
         raise InstanceError(
             source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}"
         ) from None
+    except RecursionError:
+        raise InstanceError(source, "<json>", "nesting", "nested too deeply to be an instance") from None
+    except ValueError as exc:  # a number too long to convert
+        raise InstanceError(source, "<json>", "a number", f"cannot be read: {exc}") from None
 
 
 def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:
