@@ -11,7 +11,7 @@ the default mission (maximum-range speed of ``RotaryWing()``, hover by
 It writes, after every instance (atomically, so an interrupted run keeps what it finished):
 
     DIR/fronts.json   [{"instance", "mode", "points": [{"stops": [[x, y], ...] in visiting
-                      order, "length", "energy_j", "n_stops", "mission_s", "source"}, ...],
+                      order, "length", "energy_kj", "n_stops", "mission_s", "source"}, ...],
                       "min_stops", "min_stops_status", "baselines": {...}}, ...]
     DIR/fronts.csv    one row per front point
     DIR/<instance>-<mode>.png   SP count against length, energy as colour
@@ -35,7 +35,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from disk_cover.cli import ArgumentParser, InstanceFiles, run
+import numpy as np
+
+from disk_cover.cli import ArgumentParser, comma_list, run
 from disk_cover.energy import (
     DEFAULT_HOVER,
     Front,
@@ -51,7 +53,7 @@ from disk_cover.instance.model import Instance
 
 PROG = "python -m bench.pareto"
 MODES = ("strict", "d2d")
-CSV_COLUMNS = ["instance", "mode", "n_stops", "length", "energy_j", "mission_s", "source"]
+CSV_COLUMNS = ["instance", "mode", "n_stops", "length", "energy_kj", "mission_s", "source"]
 
 
 def default_sources() -> list[tuple[str, Callable[[Instance, bool], Any]]]:
@@ -71,7 +73,13 @@ def default_sources() -> list[tuple[str, Callable[[Instance, bool], Any]]]:
 def baselines(
     instance: Instance, d2d: bool, *, speed: float | None, hover_s: Hover
 ) -> dict[str, dict[str, Any]]:
-    """The mission of the paper's K-means plan and of the strip baseline, as they come."""
+    """The paper's K-means plan and the strip baseline, each flown two ways, as bench.compare
+    reports them: its own path (its SPs in its own order, unrefined: ``length``,
+    ``energy_kj``) and the toolkit's path through the same SPs (best order, then SOCP
+    refinement: ``toolkit_length``, ``toolkit_energy_kj``)."""
+    from bench.methods import Cover
+    from bench.paths import best_path
+    from disk_cover.status import Status
     from heuristics import kmeans_plan, strip_plan
 
     out: dict[str, dict[str, Any]] = {}
@@ -80,8 +88,16 @@ def baselines(
         ("strip", strip_plan(instance)),
     ):
         m = mission(instance, plan, speed=speed, hover_s=hover_s, d2d=d2d)
-        out[name] = {"n_stops": plan.n_stops, "length": plan.length, "energy_j": m.energy_j,
-                     "mission_s": m.mission_s, "verified": plan.all_served}
+        rec = {"n_stops": plan.n_stops, "length": plan.length, "energy_kj": m.energy_kj,
+               "mission_s": m.mission_s, "verified": plan.all_served,
+               "toolkit_length": None, "toolkit_energy_kj": None}
+        if plan.all_served:
+            cover = Cover(np.asarray(plan.stops, dtype=np.float64), True, Status.FEASIBLE, None, 0.0)
+            flown = best_path(instance, d2d, cover, None)
+            rec["toolkit_length"] = flown.length
+            rec["toolkit_energy_kj"] = mission(instance, flown.stops, speed=speed, hover_s=hover_s,
+                                               d2d=d2d).energy_kj
+        out[name] = rec
     return out
 
 
@@ -95,7 +111,7 @@ def front_record(front: Front, base: dict[str, dict[str, Any]]) -> dict[str, Any
             {
                 "stops": p.stops.tolist(),
                 "length": p.length,
-                "energy_j": p.energy_j,
+                "energy_kj": p.energy_j / 1e3,
                 "n_stops": p.n_stops,
                 "mission_s": p.mission.mission_s,
                 "source": p.source,
@@ -134,7 +150,7 @@ def save_front_figure(front: Front, base: dict[str, dict[str, Any]], path: Path)
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
     xs = [p.length for p in front.points]
     ys = [p.n_stops for p in front.points]
-    energy = [p.energy_j / 1e3 for p in front.points] + [b["energy_j"] / 1e3 for b in base.values()]
+    energy = [p.energy_j / 1e3 for p in front.points] + [b["energy_kj"] for b in base.values()]
     lo, hi = min(energy), max(energy)
     if front.tried:
         ax.scatter([t[1] for t in front.tried], [t[0] for t in front.tried], s=14, c="0.75",
@@ -143,7 +159,7 @@ def save_front_figure(front: Front, base: dict[str, dict[str, Any]], path: Path)
     sc = ax.scatter(xs, ys, c=energy[: len(xs)], cmap="viridis", vmin=lo, vmax=hi, s=60, zorder=2,
                     label="front")
     for name, b in base.items():
-        ax.scatter([b["length"]], [b["n_stops"]], c=[b["energy_j"] / 1e3], cmap="viridis",
+        ax.scatter([b["length"]], [b["n_stops"]], c=[b["energy_kj"]], cmap="viridis",
                    vmin=lo, vmax=hi, marker="X", s=90, edgecolors="k", zorder=3)
         ax.annotate(name, (b["length"], b["n_stops"]), textcoords="offset points", xytext=(6, 4))
     fig.colorbar(sc, ax=ax, label="mission energy (kJ)")
@@ -174,20 +190,23 @@ def report(rec: dict[str, Any]) -> str:
     for i, p in enumerate(rec["points"]):
         star = "  <- least energy" if i == rec["best_energy_index"] else ""
         lines.append(f"  M = {p['n_stops']:3d}  L = {p['length']:8.1f} m  E = "
-                     f"{p['energy_j'] / 1e3:7.2f} kJ  T = {p['mission_s']:6.1f} s  "
+                     f"{p['energy_kj']:7.2f} kJ  T = {p['mission_s']:6.1f} s  "
                      f"[{p['source']}]{star}")
     for name, b in rec["baselines"].items():
-        lines.append(f"  {name:>6}: M = {int(b['n_stops']):3d}  L = {b['length']:8.1f} m  E = "
-                     f"{b['energy_j'] / 1e3:7.2f} kJ  T = {b['mission_s']:6.1f} s")
+        toolkit = ("" if b["toolkit_length"] is None else
+                   f"; toolkit path L = {b['toolkit_length']:8.1f} m  E = {b['toolkit_energy_kj']:7.2f} kJ")
+        lines.append(f"  {name:>6}: M = {int(b['n_stops']):3d}  own path L = {b['length']:8.1f} m  E = "
+                     f"{b['energy_kj']:7.2f} kJ  T = {b['mission_s']:6.1f} s{toolkit}")
     return "\n".join(lines)
 
 
 # --------------------------------------------------------------------------- command line
-def _parser() -> ArgumentParser:
-    p = ArgumentParser(prog=PROG, description="Pareto fronts of SP count against length, with energy.")
-    p.add_argument("--instances", nargs="+", required=True, help="instance JSON files")
-    p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--modes", nargs="+", default=list(MODES), help="strict and/or d2d (default both)")
+def _parser(prog: str) -> ArgumentParser:
+    p = ArgumentParser(prog=prog, description="Pareto fronts of SP count against length, with energy.")
+    p.add_argument("--instances", nargs="+", required=True, metavar="FILE", help="instance JSON files")
+    p.add_argument("--out", default="results/pareto", metavar="DIR", help="output folder (default results/pareto/)")
+    p.add_argument("--modes", type=comma_list("--modes", MODES), default=list(MODES), metavar="A,B",
+                   help="comma-separated, of: strict, d2d (default both)")
     p.add_argument("--time-limit", type=float, default=60.0, help="seconds of the exact MILP (default 60)")
     p.add_argument("--path-time-limit", type=float, default=None,
                    help="seconds of each ordering (default: plan_path's own)")
@@ -204,11 +223,11 @@ def _parser() -> ArgumentParser:
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
-    for m in args.modes:
-        if m not in MODES:
-            raise ParameterError("--modes", m, "unknown mode (known: strict, d2d)")
+def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
+    from bench.output import check_writable
+    from disk_cover.instance.model import load_instance
+
+    args = _parser(prog).parse_args(argv)
     for flag, value in (("--time-limit", args.time_limit), ("--path-time-limit", args.path_time_limit)):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise ParameterError(flag, value, "must be a number > 0 (seconds)")
@@ -220,15 +239,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.speed is not None and not (0 < args.speed <= uav.tip_speed):
         raise ParameterError("--speed", args.speed, f"must be in (0, {uav.tip_speed}] m/s")
     out = Path(args.out)
+    check_writable(out)
+    instances = [load_instance(f) for f in dict.fromkeys(args.instances)]  # all checked first
     out.mkdir(parents=True, exist_ok=True)
     print(f"RotaryWing(): hover {uav.hover_power:.2f} W, maximum-range speed "
           f"{uav.max_range_speed:.2f} m/s ({float(uav.power(uav.max_range_speed)):.2f} W), "
           f"maximum-endurance speed {uav.max_endurance_speed:.2f} m/s "
           f"({float(uav.power(uav.max_endurance_speed)):.2f} W)")
     records: list[dict[str, Any]] = []
-    files = InstanceFiles(PROG, args.instances)
     sources = default_sources()
-    for _, instance in files:
+    for instance in instances:
         for mode in args.modes:
             d2d = mode == "d2d"
             front = build_front(instance, d2d=d2d, sources=sources, time_limit=args.time_limit,
@@ -243,8 +263,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             atomic_write_text(out / "fronts.json", json.dumps(records, indent=1) + "\n")
             atomic_write_text(out / "fronts.csv", fronts_csv(records))
             print(report(rec), flush=True)
-    print(f"wrote {out}/fronts.json, fronts.csv and one figure per instance and mode")
-    return 2 if files.bad else 0
+    print(f"wrote {out}/fronts.json, fronts.csv and one figure per instance and mode with a front")
+    return 0
 
 
 if __name__ == "__main__":

@@ -38,7 +38,7 @@ def test_main_writes_fronts_csv_and_figures(tmp_path: Path, capsys: pytest.Captu
     for p in rec["points"]:
         stops = np.array(p["stops"])
         assert verify(inst, stops, d2d=True).all_served
-        assert p["energy_j"] == pytest.approx(mission(inst, stops, hover_s=5.0, d2d=True).energy_j)
+        assert p["energy_kj"] == pytest.approx(mission(inst, stops, hover_s=5.0, d2d=True).energy_kj)
     assert set(rec["baselines"]) == {"kmeans", "strip"}
     rows = list(csv.DictReader((out / "fronts.csv").open()))
     assert len(rows) == len(rec["points"]) and rows[0]["mode"] == "d2d"
@@ -56,8 +56,10 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys: pytest.Capture
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--hover-s" in err[0]
-    assert pareto.main(["--instances", str(bad), "--out", str(tmp_path / "o"),
-                        "--modes", "d2d"]) == 2
+    with pytest.raises(SystemExit) as exc:
+        pareto.run(pareto.main, pareto.PROG, ["--instances", str(bad), "--out", str(tmp_path / "o"),
+                                              "--modes", "d2d"])
+    assert exc.value.code == 2 and not (tmp_path / "o").exists()  # refused before any work
     assert "users" in capsys.readouterr().err
 
 
