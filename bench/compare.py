@@ -31,7 +31,15 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from bench.evaluate import MODES, Row, Settings, evaluate, evaluate_instance, failed_rows, plan_matches
+from bench.evaluate import (
+    MODES,
+    Row,
+    Settings,
+    evaluate,
+    evaluate_instance,
+    failed_rows,
+    plan_matches,
+)
 from bench.executor import parallel_map
 from bench.guard import guard
 from bench.methods import BUILTIN, known_methods

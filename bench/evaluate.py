@@ -19,8 +19,6 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from bench.lower_bound import proven_length_bound, proven_lower_bound
 from bench.methods import METHODS, Cover, MethodSpec, as_cover, resolve, run_method
 from bench.paths import Pathed, best_path, own_path

@@ -274,7 +274,7 @@ def _load_target(option: str, target: str) -> Callable[..., Any]:
             raise ParameterError(option, target, f"{module_name} has no {attr}")
     if not callable(func):
         raise ParameterError(option, target, "is not callable")
-    return func  # type: ignore[return-value]
+    return func
 
 
 def resolve(text: str, option: str = "--method") -> MethodSpec:

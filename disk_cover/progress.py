@@ -7,7 +7,7 @@ from __future__ import annotations
 import sys
 import time
 from types import TracebackType
-from typing import TextIO
+from typing import Any, TextIO
 
 __all__ = ["Progress"]
 
@@ -26,8 +26,8 @@ class Progress:
         self.stream = sys.stderr if stream is None else stream
         self.count = 0
         self.t0 = time.monotonic()
-        self._bar = None
-        self._task = None
+        self._bar: Any = None
+        self._task: Any = None
 
     def __enter__(self) -> Progress:
         if not self.quiet and self.stream.isatty():

@@ -5,11 +5,19 @@ instance, exact (:func:`disk_cover.solve_milp`, the default) or fast
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from disk_cover.cli import ArgumentParser, run
-from disk_cover.commands.common import add_mode, add_out_file, check_out_file, load, positive, write_plan
+from disk_cover.commands.common import (
+    add_mode,
+    add_out_file,
+    check_out_file,
+    load,
+    positive,
+    write_plan,
+)
 
 PROG = "python -m disk_cover cover"
 
@@ -31,6 +39,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     from disk_cover.planfile import PlanFile
     from disk_cover.verify import verify
 
+    res: Any
     if args.fast:
         from disk_cover.cover.fast import fast_cover
 

@@ -10,7 +10,14 @@ from dataclasses import replace
 import numpy as np
 
 from disk_cover.cli import ArgumentParser, run
-from disk_cover.commands.common import add_mode, add_out_file, check_out_file, load, positive, write_plan
+from disk_cover.commands.common import (
+    add_mode,
+    add_out_file,
+    check_out_file,
+    load,
+    positive,
+    write_plan,
+)
 
 PROG = "python -m disk_cover path"
 PATH_METHODS = ("nearest", "ortools", "exact")
@@ -37,7 +44,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     from disk_cover.path.plan import plan_path
 
     res = plan_path(inst.origin, plan.stops, method=args.method, time_limit=args.time_limit)
-    proven = f", proven optimal" if res.status.name == "OPTIMAL" else f", {res.status.name}"
+    proven = ", proven optimal" if res.status.name == "OPTIMAL" else f", {res.status.name}"
     print(f"{args.method} path: {res.length:.1f} m{proven}, {res.runtime:.2f} s")
     refined = None
     if args.refine:

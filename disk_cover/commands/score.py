@@ -17,8 +17,8 @@ when the plan serves every user, 1 when it does not (how many, and which), 2 on 
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 from disk_cover.cli import ArgumentParser, run

@@ -10,7 +10,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from disk_cover.cli import ArgumentParser, run
-from disk_cover.commands.common import add_mode, add_out_file, check_out_file, load, positive, write_plan
+from disk_cover.commands.common import (
+    add_mode,
+    add_out_file,
+    check_out_file,
+    load,
+    positive,
+    write_plan,
+)
 
 PROG = "python -m disk_cover trajectory"
 
