@@ -15,7 +15,6 @@ data/ instances of 50 to 500 users (the ratio target of issue 13).
 
 from __future__ import annotations
 
-import argparse
 import multiprocessing as mp
 import resource
 import sys
@@ -111,17 +110,25 @@ def small(paths: Sequence[str]) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m bench.scale", description=__doc__.split("\n\n")[0])
-    p.add_argument("--sizes", type=int, nargs="+", default=[100_000, 1_000_000])
-    p.add_argument("--processes", nargs="+", default=["hppp", "thomas"], choices=["hppp", "thomas"])
-    p.add_argument("--modes", nargs="+", default=["strict", "d2d"], choices=["strict", "d2d"])
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--time-limit", type=float, default=None, help="fast_cover's time limit (s)")
-    p.add_argument("--milp", type=float, default=None, metavar="SECONDS",
-                   help="also run solve_milp with this time limit")
+def main(argv: Sequence[str] | None = None, prog: str = "python -m bench.scale") -> int:
+    from disk_cover.cli import ArgumentParser, comma_list
+
+    p = ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    p.add_argument("--sizes", type=comma_list("--sizes", item=int), default=[100_000, 1_000_000],
+                   metavar="N,N", help="comma-separated user counts (default 100000,1000000: "
+                   "minutes and up to 0.5 GB each)")
+    p.add_argument("--processes", type=comma_list("--processes", ("hppp", "thomas")),
+                   default=["hppp", "thomas"], metavar="A,B", help="comma-separated, of: hppp, thomas (default both)")
+    p.add_argument("--modes", type=comma_list("--modes", ("strict", "d2d")), default=["strict", "d2d"],
+                   metavar="A,B", help="comma-separated, of: strict, d2d (default both)")
+    p.add_argument("--seed", type=int, default=1, help="the instances' seed (default 1)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help="fast_cover's time limit, seconds (default: none)")
+    p.add_argument("--milp", type=float, default=None, metavar="S",
+                   help="also run solve_milp with this time limit, seconds (default: not run)")
     p.add_argument("--small", nargs="*", default=None, metavar="JSON",
-                   help="instead: fast_cover vs solve_milp's optimum on these instances")
+                   help="instead: fast_cover vs solve_milp's optimum on these instance files "
+                   "(none given: data/*.json)")
     args = p.parse_args(argv)
     if args.small is not None:
         return small(args.small or sorted(str(f) for f in Path("data").glob("*.json")))
@@ -138,4 +145,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from disk_cover.cli import run
+
+    sys.exit(run(main, "python -m bench.scale"))
