@@ -58,6 +58,7 @@ class Row:
         certificate), computed whether or not the trajectory method ran.
     path_gap: :func:`path_gap` of path_length and path_lower_bound (0 for a zero-length
         optimum); None for an unverified plan.
+    (path_length, energy_kj, mission_s and own_length are None in a FAILED row only.)
     energy_kj, mission_s: the mission along the toolkit's path (disk_cover.energy.mission:
         the rotary-wing model of Zeng, Xu and Zhang 2019 at the settings' speed and hover
         rule; defaults: the maximum-range speed, hover time from the default demand).
@@ -83,14 +84,14 @@ class Row:
     stops: int
     lower_bound: int | None
     sp_ratio: float | None
-    path_length: float
+    path_length: float | None
     path_method: str
     path_ratio: float | None
     path_lower_bound: float | None
     path_gap: float | None
-    energy_kj: float
-    mission_s: float
-    own_length: float
+    energy_kj: float | None
+    mission_s: float | None
+    own_length: float | None
     path_opt: float | None
     own_path_ratio: float | None
     runtime_s: float
@@ -251,9 +252,8 @@ def _path(instance: Instance, d2d: bool, cover: Cover, settings: Settings) -> tu
 
 def failed_rows(instance: Instance, mode: str, method: str, error: str) -> Row:
     """The row of a method (or a whole instance) that raised: FAILED, the error in the note."""
-    nan = float("nan")
-    return Row(instance.name, method, mode, instance.n, 0, None, None, nan, "-", None, None,
-               None, nan, nan, nan, None, None, 0.0, False, Status.FAILED, error,
+    return Row(instance.name, method, mode, instance.n, 0, None, None, None, "-", None, None,
+               None, None, None, None, None, None, 0.0, False, Status.FAILED, error,
                unserved=instance.n)
 
 

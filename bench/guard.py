@@ -26,7 +26,8 @@ PATH_RTOL = 1e-6
 
 def _below_path_bound(row: Row) -> bool:
     lb = row.path_lower_bound
-    return row.verified and lb is not None and row.path_length < lb * (1 - PATH_RTOL)
+    length = row.path_length
+    return row.verified and lb is not None and length is not None and length < lb * (1 - PATH_RTOL)
 
 
 def _offences(row: Row, fewest: int | None) -> list[str]:

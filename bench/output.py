@@ -146,8 +146,10 @@ def markdown_table(rows: Sequence[Row], columns: Sequence[str] = COLUMNS) -> str
     return _table([r.record() for r in rows], columns)
 
 
-def _mean(values: list[float]) -> float | None:
-    return float(np.mean(values)) if values else None
+def _mean(values: Sequence[float | None]) -> float | None:
+    """The mean of the values that are there (None for none)."""
+    present = [v for v in values if v is not None]
+    return float(np.mean(present)) if present else None
 
 
 def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:

@@ -60,7 +60,7 @@ def comma_list(
     def parse(text: str) -> list[object]:
         parts = [t.strip() for t in text.split(",") if t.strip()]
         if not parts:
-            raise argparse.ArgumentTypeError(f"{option} must name at least one")
+            raise argparse.ArgumentTypeError(f"{option} {text!r} must name at least one")
         out = []
         for t in parts:
             if known is not None and t not in known:

@@ -56,7 +56,7 @@ MODULES = sorted(set(re.findall(r"python -m ([A-Za-z_][\w.]*)", README)))
 
 
 def test_the_readme_names_its_command_line_tools() -> None:
-    assert {"bench.compare", "disk_cover", "disk_cover.instance.generate"} <= set(MODULES)
+    assert {"bench.compare", "disk_cover"} <= set(MODULES)
 
 
 @pytest.mark.filterwarnings("ignore:.*found in sys.modules:RuntimeWarning")

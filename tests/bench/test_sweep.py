@@ -60,7 +60,8 @@ def test_rows_equal_serial_compare(reference: list[dict[str, Any]]) -> None:
     spec = parse_spec(TINY)
     got = {(r["instance"], r["method"], r["mode"]): r for r in finalize(reference)}
     assert len(got) == len(spec.tasks) == 8
-    settings = Settings(("milp-exact", "greedy"), ("strict", "d2d"), 5.0, None, None, None)
+    # the sweep's tasks prove no trajectory bound of their own (they report no path gap)
+    settings = Settings(("milp-exact", "greedy"), ("strict", "d2d"), 5.0, path_bound=False)
     seen = set()
     for task in spec.tasks:
         if task.instance_name in seen:
