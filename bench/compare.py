@@ -2,12 +2,12 @@
 the toolkit's main job.
 
 Per instance and coverage mode (strict: every user covered, (P1) as written; d2d: a user
-whose D2D partner is covered is served), every method of :mod:`bench.methods` (built-in, or
+whose D2D partner is covered is served), every method of :mod:`bench.harness.methods` (built-in, or
 a user's own with ``--method NAME=MODULE:FUNCTION``) and every precomputed plan file
-(``--plans``) makes a set of stop points (SPs); :mod:`bench.paths` paths each from the
-origin, :mod:`bench.lower_bound` gives the proven bounds they are held against,
-:mod:`bench.evaluate` makes one :class:`Row` per (instance, method, mode),
-:mod:`bench.output` writes them and :mod:`bench.guard` names the rows that must not pass.
+(``--plans``) makes a set of stop points (SPs); :mod:`bench.harness.paths` paths each from the
+origin, :mod:`bench.harness.lower_bound` gives the proven bounds they are held against,
+:mod:`bench.harness.evaluate` makes one :class:`Row` per (instance, method, mode),
+:mod:`bench.harness.output` writes them and :mod:`bench.harness.guard` names the rows that must not pass.
 This module is the command line.
 
 Nothing is lost. Every flag, every instance file and every plan file is read and checked,
@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from bench.evaluate import (
+from bench.harness.evaluate import (
     MODES,
     Row,
     Settings,
@@ -40,10 +40,10 @@ from bench.evaluate import (
     failed_rows,
     plan_matches,
 )
-from bench.executor import parallel_map
-from bench.guard import guard
-from bench.methods import BUILTIN, known_methods
-from bench.output import (
+from bench.harness.executor import parallel_map
+from bench.harness.guard import guard
+from bench.harness.methods import BUILTIN, known_methods
+from bench.harness.output import (
     RowLog,
     check_writable,
     markdown_table,
@@ -221,7 +221,7 @@ class Results:
 
 def _in_pool(files: Sequence[str], settings: Settings, jobs: int, res: Results,
              tick: Callable[[str], None]) -> None:
-    """The instances on a local Dask cluster of ``jobs`` worker processes (bench.executor,
+    """The instances on a local Dask cluster of ``jobs`` worker processes (bench.harness.executor,
     the one parallel runner of the bench: fresh worker processes, so no solver state is
     inherited by fork)."""
     for out in parallel_map(evaluate, files, settings, workers=jobs):

@@ -76,8 +76,8 @@ def baselines(
     reports them: its own path (its SPs in its own order, unrefined: ``length``,
     ``energy_kj``) and the toolkit's path through the same SPs (best order, then SOCP
     refinement: ``toolkit_length``, ``toolkit_energy_kj``)."""
-    from bench.methods import Cover
-    from bench.paths import best_path
+    from bench.harness.methods import Cover
+    from bench.harness.paths import best_path
     from disk_cover.status import Status
     from heuristics import kmeans_plan, strip_plan
 
@@ -223,7 +223,7 @@ def _parser(prog: str) -> ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
-    from bench.output import check_writable
+    from bench.harness.output import check_writable
     from disk_cover.instance.model import load_instance
 
     args = _parser(prog).parse_args(argv)

@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from bench.methods import METHODS
-from bench.output import table_cell
+from bench.harness.methods import METHODS
+from bench.harness.output import table_cell
 from bench.sweep_spec import MODES
 from disk_cover.files import atomic_write_text
 

@@ -18,7 +18,7 @@ group's rows. With every method of the group finished, the finished rows equal t
 long MILP and a fast heuristic are scheduled, stored and resumed apart; the price is that
 every task of an instance re-derives the (cheap) packing and LP bounds.
 
-The store (:mod:`bench.store`): one Parquet file per finished task in ``DIR/store``, written
+The store (:mod:`bench.harness.store`): one Parquet file per finished task in ``DIR/store``, written
 by this process as each task finishes, atomically. ``--resume`` skips the keys there, so a
 sweep that is stopped and started again does every task exactly once; a worker lost
 mid-task has its task rerun by the scheduler, and the row is stored once, when it arrives.
@@ -47,10 +47,10 @@ from pathlib import Path
 from typing import Any
 
 from bench.compare import Row, Settings, evaluate_instance, guard
-from bench.executor import dask_client, one_line, run_unordered
-from bench.methods import METHODS
-from bench.output import COLUMNS
-from bench.store import Store
+from bench.harness.executor import dask_client, one_line, run_unordered
+from bench.harness.methods import METHODS
+from bench.harness.output import COLUMNS
+from bench.harness.store import Store
 from bench.sweep_spec import MODES, Spec, Task, load_spec
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError

@@ -2,7 +2,7 @@
 modes and time limits, checked once and expanded into tasks.
 
     [sweep]
-    methods = ["milp-exact", "kmeans", "strip", "greedy"]   # names of bench.methods.METHODS
+    methods = ["milp-exact", "kmeans", "strip", "greedy"]   # names of bench.harness.methods.METHODS
     modes = ["strict", "d2d"]
     seeds = 20                # range(20); or a list of seeds, [0, 5, 7]
     time_limit = 60.0         # seconds per MILP
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from bench.methods import METHODS
+from bench.harness.methods import METHODS
 from disk_cover.errors import DiskCoverError, ParameterError, show_value
 from disk_cover.instance import generate
 from disk_cover.instance.model import Instance

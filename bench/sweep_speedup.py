@@ -16,8 +16,8 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from bench.executor import dask_client
-from bench.store import Store
+from bench.harness.executor import dask_client
+from bench.harness.store import Store
 from bench.sweep import run_sweep
 from bench.sweep_spec import load_spec
 

@@ -97,8 +97,8 @@ def row_differences(run: Sequence[Mapping[str, Any]], committed: Sequence[Mappin
 
 def headline(rows: Sequence[Mapping[str, Any]], commit: str | None) -> str:
     """The README's table: per (method, mode) over the verified rows, from the row files."""
-    from bench.evaluate import Row
-    from bench.output import summary_rows
+    from bench.harness.evaluate import Row
+    from bench.harness.output import summary_rows
 
     parsed = [Row.from_record({k: _parse(k, v) for k, v in r.items()}) for r in rows]
 

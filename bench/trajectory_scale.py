@@ -10,8 +10,8 @@ own, loading the file included):
 trajectory  :func:`disk_cover.shortest_trajectory` (hover, open, the time limit, seed):
             points, length, proven bound, gap, status, seconds (the call), peak MB, and
             ``verified`` = :func:`disk_cover.check_trajectory` on every user, run again here.
-baselines   each method's SPs (``bench.methods.run_method``, default ``fast`` and
-            ``greedy``) pathed by ``bench.paths.best_path`` exactly as ``bench.compare``
+baselines   each method's SPs (``bench.harness.methods.run_method``, default ``fast`` and
+            ``greedy``) pathed by ``bench.harness.paths.best_path`` exactly as ``bench.compare``
             does (nearest, OR-Tools, exact up to 40 SPs, then the SOCP refinement);
             ``best baseline`` is the shortest of them, and
                 saving = (best baseline - length) / best baseline   (> 0: trajectory shorter).
@@ -65,8 +65,8 @@ def baseline_case(
     method: str, path: str, d2d: bool, time_limit: float | None, seed: int
 ) -> dict[str, Any]:
     """One method's SPs pathed as bench.compare paths them, in this process."""
-    from bench.methods import run_method
-    from bench.paths import best_path
+    from bench.harness.methods import run_method
+    from bench.harness.paths import best_path
     from disk_cover.instance.model import load_instance
     from disk_cover.verify import verify
 

@@ -1,6 +1,6 @@
 """``python -m disk_cover plan INSTANCE --out PLAN [--method NAME] [--d2d]``: one whole plan,
 as ``bench.compare`` makes each of its rows: the method's stops (default the exact MILP; any
-name of :mod:`bench.methods`, or ``NAME=MODULE:FUNCTION``), verified, pathed (own order,
+name of :mod:`bench.harness.methods`, or ``NAME=MODULE:FUNCTION``), verified, pathed (own order,
 nearest, OR-Tools, exact), refined, priced in energy, held against the proven bounds, and
 written as a plan file (``refined`` is the path flown, ``meta`` the row's figures)."""
 
@@ -32,8 +32,8 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     positive("--time-limit (s)", args.time_limit)
     positive("--speed (m/s)", args.speed)
     check_out_file(args.out)
-    from bench.evaluate import Settings, evaluate_mode
-    from bench.output import plan_of
+    from bench.harness.evaluate import Settings, evaluate_mode
+    from bench.harness.output import plan_of
     from disk_cover.energy.mission import hover_from_args
     from disk_cover.planfile import save_plan
 

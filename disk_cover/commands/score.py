@@ -1,7 +1,7 @@
 """``python -m disk_cover score INSTANCE PLAN [--d2d] [--json]``: score a plan file.
 
 The plan (:mod:`disk_cover.planfile`, made here or elsewhere) is scored exactly as
-``bench.compare`` scores a method's plan, by the same code (:func:`bench.evaluate.
+``bench.compare`` scores a method's plan, by the same code (:func:`bench.harness.evaluate.
 evaluate_instance` with the plan beside the exact MILP and the trajectory method, whose
 proven bounds it is held against): verified by :func:`disk_cover.verify`, its SP count
 against the proven lower bound, its own path (its order, or the nearest-SP rule) and the
@@ -61,7 +61,7 @@ def score(instance_path: str, plan_path: str, *, mode: str | None = None, quick:
           time_limit: float = 60.0, seed: int = 0, **mission: Any) -> dict[str, Any]:
     """The scored row of a plan file as a dict (bench.compare's row fields, plus
     ``feasible``, ``unserved_users`` and ``instance_sha256``)."""
-    from bench.evaluate import Settings, evaluate_instance
+    from bench.harness.evaluate import Settings, evaluate_instance
     from disk_cover.instance.model import load_instance
     from disk_cover.planfile import file_sha256, load_plan
     from disk_cover.verify import verify

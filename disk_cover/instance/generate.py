@@ -256,7 +256,7 @@ PROG = "python -m disk_cover generate"
 
 
 def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
-    from bench.output import check_writable
+    from bench.harness.output import check_writable
     from disk_cover.commands.common import check_out_file
 
     args = _parser(prog).parse_args(argv)

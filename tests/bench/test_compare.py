@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import bench.compare as compare
-import bench.methods as methods
+import bench.harness.methods as methods
 from disk_cover import load_instance
 from disk_cover.cli import run
 from disk_cover.status import Status

@@ -16,8 +16,8 @@ from typing import Any
 import pytest
 
 from bench.compare import Settings, evaluate_instance
-from bench.executor import dask_client
-from bench.store import Store
+from bench.harness.executor import dask_client
+from bench.harness.store import Store
 from bench.sweep import FAILED, finalize, run_sweep
 from bench.sweep_spec import SpecError, parse_spec
 
@@ -239,7 +239,7 @@ def test_ctrl_c_exits_130_and_keeps_rows(client: Any, tmp_path: Path) -> None:
 def test_executor_yields_results_and_one_line_errors(client: Any) -> None:
     import math
 
-    from bench.executor import run_unordered
+    from bench.harness.executor import run_unordered
 
     outs = {o.item: o for o in run_unordered(client, math.sqrt, [4.0, -1.0, 9.0])}
     assert outs[4.0].ok and outs[4.0].result == 2.0 and outs[9.0].result == 3.0

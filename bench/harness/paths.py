@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.methods import Cover
+from bench.harness.methods import Cover
 from disk_cover.instance.model import Instance
 from disk_cover.path.plan import path_length, plan_path
 from disk_cover.status import Status

@@ -86,7 +86,7 @@ def dask_client(scheduler: str | None = None, workers: int = 1) -> Iterator[Any]
         threads_per_worker=1,
         dashboard_address=None,
         silence_logs=logging.ERROR,
-        preload=["bench.executor"],  # dask_setup below, in each worker process
+        preload=["bench.harness.executor"],  # dask_setup below, in each worker process
     )
     with cluster, Client(cluster) as client:
         yield client

@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Sequence
 
-from bench.evaluate import Row
+from bench.harness.evaluate import Row
 from disk_cover.status import Status
 
 __all__ = ["guard", "offences", "row_passes", "PATH_RTOL"]

@@ -9,7 +9,7 @@ optionally ``.order`` (its own visiting order, a permutation of range(m)), ``.bo
 lower bound on the SP count it claims), ``.status`` (a :class:`disk_cover.Status`) and
 ``.note``. A method only proposes: whether its SPs serve every user is decided afterwards
 by :func:`disk_cover.verify`, and the proven bounds they are held against come from
-:mod:`bench.lower_bound`, never from a method. A bound claimed by a method other than the
+:mod:`bench.harness.lower_bound`, never from a method. A bound claimed by a method other than the
 built-in exact MILP and ``fast`` (whose bounds this toolkit proves) is shown as a claim and
 checked, never used as a reference.
 

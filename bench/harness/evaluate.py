@@ -19,9 +19,9 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from bench.lower_bound import proven_length_bound, proven_lower_bound
-from bench.methods import METHODS, Cover, MethodSpec, as_cover, resolve, run_method
-from bench.paths import Pathed, best_path, own_path
+from bench.harness.lower_bound import proven_length_bound, proven_lower_bound
+from bench.harness.methods import METHODS, Cover, MethodSpec, as_cover, resolve, run_method
+from bench.harness.paths import Pathed, best_path, own_path
 from disk_cover.energy.mission import DEFAULT_HOVER, Hover, mission_columns
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance, load_instance
@@ -117,7 +117,7 @@ class Row:
 class Settings:
     """What to run.
 
-    methods: method names (of bench.methods.METHODS, or ``NAME=MODULE:FUNCTION``; resolved
+    methods: method names (of bench.harness.methods.METHODS, or ``NAME=MODULE:FUNCTION``; resolved
         when the settings are made, so an unknown name is refused before any work).
     modes: of MODES. time_limit: seconds per method (MILP, trajectory, K-means). The rest:
     the path time limit (None: plan_path's own), the figure folder (None: no figures), the
@@ -221,7 +221,7 @@ def evaluate_instance(instance: Instance, settings: Settings,
         mode_rows, covers, pathed = evaluate_mode(instance, mode, settings)
         rows.extend(mode_rows)
         if settings.plans_dir is not None:
-            from bench.output import write_plans
+            from bench.harness.output import write_plans
 
             write_plans(settings.plans_dir, instance, mode, covers, pathed, mode_rows,
                         ref or {"name": instance.name}, settings.hover)
@@ -326,7 +326,7 @@ def _figure(instance: Instance, d2d: bool, rows: Sequence[Row],
 
 
 def _safe(name: str) -> str:
-    from bench.output import safe_stem
+    from bench.harness.output import safe_stem
 
     return safe_stem(name)
 

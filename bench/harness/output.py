@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from bench.evaluate import Row
-from bench.guard import offences
-from bench.methods import METHODS
+from bench.harness.evaluate import Row
+from bench.harness.guard import offences
+from bench.harness.methods import METHODS
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text, write_json_csv
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from bench.methods import Cover
+from bench.harness.methods import Cover
 from disk_cover.errors import InternalError
 from disk_cover.instance.model import Instance
 
