@@ -211,7 +211,7 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m bench.figures", description=__doc__.split("\n")[0]
     )
-    parser.add_argument("--out", default="docs/figures", help="folder for the PNGs and table.md")
+    parser.add_argument("--out", default="results/figures", help="folder for the PNGs and table.md (default results/figures/; the docs copy is docs/figures/)")
     parser.add_argument(
         "--seeds", type=int, default=20, help="instances per distribution in the table"
     )
@@ -315,7 +315,7 @@ def _scenario_lines(found: dict[str, Any]) -> list[str]:
 
 def _write_table(args: argparse.Namespace, out: Path, text: str) -> Path:
     """``out/table.md``: the tables under the command that made them and the paper's source."""
-    cmd = "python -m bench.figures" + (f" --out {args.out}" if args.out != "docs/figures" else "")
+    cmd = "python -m bench.figures" + (f" --out {args.out}" if args.out != "results/figures" else "")
     if args.seeds != 20:
         cmd += f" --seeds {args.seeds}"
     md = out / "table.md"

@@ -1,4 +1,4 @@
-"""``python -m bench.trajectory_figure [--instance data/X.json] [--out docs/trajectory.png]``:
+"""``python -m bench.trajectory_figure [--instance data/X.json] [--out results/trajectory.png]``:
 the shortest hover trajectory with its service disks beside the paper's K-means trajectory.
 
 Left: :func:`disk_cover.shortest_trajectory` (hover, open, the mode given); its stops and
@@ -91,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = ArgumentParser(prog=PROG, description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("--instance", default="data/paper-hppp-pairs-s2-n40.json")
     p.add_argument("--strict", action="store_true", help="strict service (default d2d)")
-    p.add_argument("--out", default="docs/trajectory.png")
+    p.add_argument("--out", default="results/trajectory.png", help="the PNG to write (default results/trajectory.png; the docs copy is docs/trajectory.png)")
     args = p.parse_args(argv)
     path = trajectory_figure(load_instance(args.instance), Path(args.out), d2d=not args.strict)
     print(path)
