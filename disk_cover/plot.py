@@ -17,6 +17,7 @@ from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
+from disk_cover.files import atomic_save_figure
 from disk_cover.instance.model import Instance
 from disk_cover.plan import Plan
 
@@ -181,11 +182,13 @@ def save_plan_figure(
     title: str | None = None,
     dpi: int = 120,
 ) -> Path:
-    """Draw one plan into a PNG at ``path`` (folders created); returns the path."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
+    """Draw one plan into a PNG at ``path``; returns the path.
+
+    The folder of ``path`` must exist (ParameterError otherwise: nothing here creates
+    folders). The figure goes to a temporary file renamed over ``path``
+    (:func:`disk_cover.files.atomic_save_figure`): never half-written, and a symlink at
+    ``path`` is replaced, its target untouched."""
     fig = Figure(figsize=(6.4, 6.4))
     plot_plan(instance, plan, fig.add_subplot(), title=title)
     fig.tight_layout()
-    fig.savefig(p, dpi=dpi, bbox_inches="tight")
-    return p
+    return atomic_save_figure(fig, Path(path), dpi=dpi, bbox_inches="tight")

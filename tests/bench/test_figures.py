@@ -5,9 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from bench.figures import case_of
 from disk_cover import Instance
+from disk_cover.errors import ParameterError
 from disk_cover.instance.generate import paper_setting
 from disk_cover.plan import AddedStop, Strategy, make_plan
 from disk_cover.plot import save_plan_figure
@@ -20,9 +22,25 @@ def test_one_plan_figure_is_a_non_empty_png(tmp_path: Path) -> None:
     inst = paper_setting(seed=0)
     plan = kmeans_plan(inst, k=3, seed=0, d2d=True)
     assert plan.added  # the figure shows stars and both trajectories
-    out = save_plan_figure(inst, plan, tmp_path / "sub" / "k3.png")
+    out = save_plan_figure(inst, plan, tmp_path / "k3.png")
     data = out.read_bytes()
     assert data[:8] == PNG_MAGIC and len(data) > 10_000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k3.png"]  # no temporary left
+
+
+def test_plan_figure_replaces_a_planted_link_and_makes_no_folder(tmp_path: Path) -> None:
+    inst = paper_setting(seed=0)
+    plan = kmeans_plan(inst, k=3, seed=0, d2d=False)
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep")
+    (tmp_path / "x.png").symlink_to(victim)
+    save_plan_figure(inst, plan, tmp_path / "x.png")
+    assert victim.read_text() == "keep"
+    assert not (tmp_path / "x.png").is_symlink()
+    assert (tmp_path / "x.png").read_bytes()[:8] == PNG_MAGIC
+    with pytest.raises(ParameterError, match="folder does not exist"):
+        save_plan_figure(inst, plan, tmp_path / "sub" / "k3.png")
+    assert not (tmp_path / "sub").exists()
 
 
 def test_case_of_names_the_papers_cases() -> None:
