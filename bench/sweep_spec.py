@@ -36,8 +36,10 @@ from typing import Any
 
 from bench.methods import METHODS
 from disk_cover.errors import DiskCoverError, ParameterError, show_value
+from disk_cover.files import safe_name
 from disk_cover.instance import generate
 from disk_cover.instance.model import Instance
+from disk_cover.limits import MAX_FILE_BYTES, MAX_TASKS
 
 __all__ = ["GENERATORS", "MODES", "Spec", "SpecError", "Task", "load_spec", "parse_spec"]
 
@@ -122,9 +124,15 @@ def load_spec(path: str | Path) -> Spec:
     """Read and check a spec file (SpecError on anything wrong, naming file, key, value)."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        with open(p, "rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        text = raw.decode("utf-8")
     except OSError as exc:
         raise SpecError(str(p), "<file>", str(p), exc.strerror or "cannot be read") from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(str(p), "<file>", str(p), f"not UTF-8 ({exc})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise SpecError(str(p), "<file>", str(p), f"larger than the cap MAX_FILE_BYTES = {MAX_FILE_BYTES}")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -147,6 +155,8 @@ def _seeds(source: str, key: str, value: Any) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
             raise SpecError(source, key, value, "a seed count must be >= 1")
+        if value > MAX_TASKS:
+            raise SpecError(source, key, value, f"more seeds than the cap MAX_TASKS = {MAX_TASKS}")
         return tuple(range(value))
     if (
         not isinstance(value, list)
@@ -154,6 +164,12 @@ def _seeds(source: str, key: str, value: Any) -> tuple[int, ...]:
         or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value)
     ):
         raise SpecError(source, key, value, "must be a count >= 1 or a list of integers >= 0")
+    if len(value) > MAX_TASKS:
+        raise SpecError(
+            source, key, f"<{len(value)} seeds>", f"more seeds than the cap MAX_TASKS = {MAX_TASKS}"
+        )
+    if max(value) >= 2**63:
+        raise SpecError(source, key, max(value), "a seed must be below 2^63")
     if len(set(value)) != len(value):
         raise SpecError(source, key, value, "names a seed twice")
     return tuple(value)
@@ -205,10 +221,20 @@ def parse_spec(data: Mapping[str, Any], *, source: str = "<spec>") -> Spec:
         raise SpecError(source, "instances", families, "needs at least one [[instances]] table")
     tasks: list[Task] = []
     labels: set[str] = set()
+    planned = 0
     for i, fam in enumerate(families):
         key = f"instances[{i}]"
         fam = _table(source, key, fam, ("name", "generator", "params", "grid", "seeds"))
         own = _seeds(source, f"{key}.seeds", fam["seeds"]) if "seeds" in fam else seeds
+        # the task count, from the sizes alone, before any grid point is built or checked
+        grid = fam.get("grid", {})
+        points = math.prod(len(a) if isinstance(a, list) else 1 for a in grid.values()) if isinstance(grid, dict) else 1
+        planned += points * len(own) * len(modes) * len(methods)
+        if planned > MAX_TASKS:
+            raise SpecError(
+                source, key, f"{planned} tasks so far",
+                f"more tasks than the cap MAX_TASKS = {MAX_TASKS} (grid points x seeds x modes x methods)",
+            )
         for label, generator, kwargs in _family(source, key, fam, own[0]):
             if label in labels:
                 raise SpecError(
@@ -241,9 +267,10 @@ def _family(
     """The grid points of one family: (label, generator, keyword arguments), each checked by
     generating its first seed's instance (the generator's own checks name the bad value)."""
     name = fam.get("name")
-    if not isinstance(name, str) or not name or any(c in name for c in "/\\ "):
+    if not isinstance(name, str) or not name or safe_name(name) != name:
         raise SpecError(
-            source, f"{key}.name", name, "must be a non-empty name without spaces or slashes"
+            source, f"{key}.name", name,
+            "must be a file-name-safe name (ASCII letters, digits, '-', '_', '.'; no leading dot, no '..')",
         )
     generator = fam.get("generator")
     if generator not in GENERATORS:

@@ -129,7 +129,7 @@ def _commit(tmp: str, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def _atomic(path: str | os.PathLike[str], write: Callable[[IO[bytes]], None]) -> None:
+def _atomic(path: str | os.PathLike[str], write: Callable[[IO[bytes]], object]) -> None:
     p = Path(path)
     fd, tmp = _temp(p)
     try:

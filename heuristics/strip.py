@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 from disk_cover.errors import ParameterError
 from disk_cover.geometry import path_length
 from disk_cover.instance.model import Instance
+from disk_cover.limits import MAX_STOPS, check_count
 from disk_cover.plan import Plan, make_plan
 
 __all__ = ["strip_plan", "strip_spacing"]
@@ -65,6 +66,8 @@ def strip_plan(
 
     Returns a :class:`~heuristics.plan.Plan` with no added SPs (L_i = L_f); its ``params``
     hold the strip width used, the strip count, the SP spacing bound s and the start corner.
+    ParameterError, before any SP is placed, when the SPs would be more than
+    :data:`~disk_cover.limits.MAX_STOPS` (a radius tiny against the users' box).
 
     Notes
     -----
@@ -100,6 +103,10 @@ def strip_plan(
     n_strips = max(1, math.ceil(h / w - 1e-12))
     w_used = h / n_strips if h > 0 else w
     s = strip_spacing(radius, w_used)
+    length = float(hi[along] - lo[along])
+    per_strip = 1 if length <= s else math.ceil((length - s) / s - 1e-12) + 1
+    check_count("stops", n_strips * per_strip, MAX_STOPS,
+                f"the strip baseline would emit {n_strips} strips x {per_strip} SPs", "MAX_STOPS")
     centres = (
         lo[across] + (np.arange(n_strips) + 0.5) * (h / n_strips)
         if h > 0

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from disk_cover.cover import bounds as bnd
 from disk_cover.cover import candidates as cand
 from disk_cover.cover.greedy import greedy_cover
-from disk_cover.cover.patterns import hex_cover
+from disk_cover.cover.patterns import start_cover
 from disk_cover.cover.plane_start import WorkingSet
 from disk_cover.cover.rounding import LPRounded, lp_rounded_cover
 from disk_cover.cover.search import pad, shrink, squeeze, unit_distance
@@ -188,7 +188,7 @@ def _descend(work: WorkingSet, best: NDArray[np.float64], floor: int, deadline: 
 
 
 def _start(instance: Instance, d2d: bool, seed: int, rounded: LPRounded | None, bound: int,
-           stats: dict[str, int]) -> NDArray[np.float64]:
+           stats: dict[str, int], deadline: float | None) -> NDArray[np.float64]:
     """The smallest verified of the starts: the rounded LP cover alone when it meets the
     bound (nothing can beat it), else also the clipped hexagonal covering and the greedy
     cover (up to ``WORK_USERS`` users, with per-user radii, or when the pattern fails verify)."""
@@ -196,8 +196,9 @@ def _start(instance: Instance, d2d: bool, seed: int, rounded: LPRounded | None, 
         stats.update(lp_rounded_stops=rounded.rounded, exchanges=rounded.exchanges)
         if rounded.stops.shape[0] <= bound and verify(instance, rounded.stops, d2d=d2d).all_served:
             return rounded.stops
-    hexa = hex_cover(np.asarray(instance.users), float(np.min(instance.radii)))
-    stats["hex_stops"] = int(hexa.shape[0])
+    hexa, kind = start_cover(np.asarray(instance.users), float(np.min(instance.radii)),
+                             deadline=deadline)
+    stats["hex_stops" if kind == "hex" else "user_stops"] = int(hexa.shape[0])
     ok = verify(instance, hexa, d2d=d2d).all_served
     best = hexa if ok else None
     if not ok or instance.n <= WORK_USERS or np.ptp(instance.radii) > 0:
@@ -252,7 +253,7 @@ def fast_cover(instance: Instance, *, d2d: bool = False, time_limit: float | Non
         bound, bstats = _bound(instance, d2d, seed, rounded)
         stats.update(bstats)
         bar.step("starts")
-        best = _start(instance, d2d, seed, rounded, bound, stats)
+        best = _start(instance, d2d, seed, rounded, bound, stats, deadline)
         bar.step("descent (shrink, squeeze)")
         work = WorkingSet(instance, d2d, everyone_up_to=WORK_USERS)
         restarts = 1 if rounded is not None or instance.n > WORK_USERS else RESTARTS

@@ -21,13 +21,16 @@ round covers of row generation (docs/notes/2026-12-15-d2d-rounds.md).
 from __future__ import annotations
 
 import math
+import time
 from itertools import combinations, islice
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-__all__ = ["MAX_ORDERS", "column_layouts", "hex_cover", "hex_lattice"]
+from disk_cover.limits import MAX_START_POINTS
+
+__all__ = ["MAX_ORDERS", "column_layouts", "hex_cover", "hex_lattice", "lattice_points", "start_cover"]
 
 MAX_ORDERS = 64
 """Orders of the column counts per number of columns at most (there are C(c, k mod c); for
@@ -43,8 +46,7 @@ def hex_lattice(
     a = math.sqrt(3.0) * radius
     h = 1.5 * radius
     centre = (lo + hi) / 2.0
-    half = float(np.hypot(*(hi - lo))) / 2.0 + 2.0 * radius
-    nx, ny = int(half / a) + 2, int(half / h) + 2
+    nx, ny = _lattice_size(lo, hi, radius)
     ii, jj = np.meshgrid(np.arange(-nx, nx + 1), np.arange(-ny, ny + 1))
     x = (ii + 0.5 * (jj % 2) + offset[0]) * a
     y = (jj + offset[1]) * h
@@ -54,19 +56,42 @@ def hex_lattice(
     return pts[near]
 
 
+def _lattice_size(lo: NDArray[np.float64], hi: NDArray[np.float64], radius: float) -> tuple[int, int]:
+    """(nx, ny): :func:`hex_lattice` builds (2 nx + 1)(2 ny + 1) points before clipping."""
+    half = float(np.hypot(*(hi - lo))) / 2.0 + 2.0 * radius
+    return int(half / (math.sqrt(3.0) * radius)) + 2, int(half / (1.5 * radius)) + 2
+
+
+def lattice_points(lo: NDArray[np.float64], hi: NDArray[np.float64], radius: float) -> int:
+    """How many points :func:`hex_lattice` builds for the box [lo, hi] before clipping."""
+    nx, ny = _lattice_size(lo, hi, radius)
+    return (2 * nx + 1) * (2 * ny + 1)
+
+
 def hex_cover(
-    users: NDArray[np.float64], radius: float, *, offsets: int = 4, angles: int = 6
-) -> NDArray[np.float64]:
+    users: NDArray[np.float64], radius: float, *, offsets: int = 4, angles: int = 6,
+    deadline: float | None = None,
+) -> NDArray[np.float64] | None:
     """Of ``offsets`` x ``offsets`` shifts and ``angles`` rotations (over 60 degrees) of the
     covering lattice, the lattice points within ``radius`` of some user for the arrangement
-    with fewest of them (ties: the first tried). Every user is within ``radius`` of one."""
+    with fewest of them (ties: the first tried). Every user is within ``radius`` of one.
+
+    None when one lattice over the users' box would hold more than
+    :data:`~disk_cover.limits.MAX_START_POINTS` points (R tiny against the box: 1 600 users
+    of a 2 km square at R = 0.1 m asked for 8 GB, at R = 0.01 m for 229 GiB); the caller
+    starts from another cover. Past ``deadline`` (``time.perf_counter()`` seconds) no
+    further arrangement is tried after the first."""
     lo, hi = users.min(axis=0), users.max(axis=0)
+    if lattice_points(lo, hi, radius) > MAX_START_POINTS:
+        return None
     tree = cKDTree(users)
     best: NDArray[np.float64] | None = None
     for t in range(angles):
         angle = t * (math.pi / 3.0) / angles
         for u in range(offsets):
             for v in range(offsets):
+                if best is not None and deadline is not None and time.perf_counter() >= deadline:
+                    return best
                 pts = hex_lattice(lo, hi, radius, (u / offsets, v / offsets), angle)
                 dist, _ = tree.query(pts, k=1, distance_upper_bound=radius)
                 kept = pts[np.isfinite(dist)]
@@ -74,6 +99,18 @@ def hex_cover(
                     best = kept
     assert best is not None
     return best
+
+
+def start_cover(
+    users: NDArray[np.float64], radius: float, *, deadline: float | None = None
+) -> tuple[NDArray[np.float64], str]:
+    """A starting cover and its name: :func:`hex_cover`, or, when its lattice is over the
+    cap, the distinct users themselves ("users": a stop on every user serves everyone, and
+    at such radii the optimum is near that anyway)."""
+    hexa = hex_cover(users, radius, deadline=deadline)
+    if hexa is not None:
+        return hexa, "hex"
+    return np.unique(np.asarray(users, dtype=np.float64), axis=0), "users"
 
 
 def _count_orders(k: int, c: int) -> list[tuple[int, ...]]:

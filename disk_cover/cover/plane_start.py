@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from disk_cover.cover.candidates import thin_by_cells
-from disk_cover.cover.patterns import column_layouts, hex_cover
+from disk_cover.cover.patterns import column_layouts, start_cover
 from disk_cover.cover.search import pad, squeeze, unit_distance
 from disk_cover.errors import InternalError
 from disk_cover.instance.model import Instance
@@ -212,7 +212,7 @@ def plane_start(
     """The hexagonal covering, descended on ``work`` one stop at a time while a cover with one
     stop fewer is found and the floor allows (see the module docstring). Equal radii."""
     radius = float(np.asarray(instance.radii).max())
-    best = hex_cover(np.asarray(instance.users), radius)
+    best, _ = start_cover(np.asarray(instance.users), radius, deadline=deadline)
     hex_stops = int(best.shape[0])
     if not verify(instance, best, d2d=d2d).all_served:  # the lattice covers the plane: never
         raise InternalError("plane_start: the hexagonal covering failed verify")

@@ -31,6 +31,7 @@ import numpy as np
 
 from disk_cover.errors import InstanceError
 from disk_cover.instance.model import Instance, save_instance
+from disk_cover.limits import read_lines
 
 __all__ = ["read_cetsp", "POINT_RADIUS", "main"]
 
@@ -77,10 +78,7 @@ def read_cetsp(path: str | os.PathLike[str]) -> Instance:
     """Read a Mennell CETSP file as an :class:`Instance` (origin = depot, per-user radii);
     InstanceError naming the file, the line and field, and the value."""
     source = str(path)
-    try:
-        lines = Path(path).read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(source, "<file>", source, f"cannot read: {exc}") from None
+    lines = read_lines(path)  # at most MAX_LINES, counted before any is parsed
     rows, depot = _parse(source, lines)
     if not rows:
         raise InstanceError(source, "<targets>", 0, "no target lines (x y z radius demand)")

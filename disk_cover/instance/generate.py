@@ -42,6 +42,7 @@ from disk_cover.instance.processes import (
     thomas_points,
     uniform_points,
 )
+from disk_cover.limits import MAX_RESAMPLE_ROUNDS
 
 __all__ = [
     "hppp",
@@ -73,7 +74,9 @@ def paper_setting(
 
     A fixed number of pairs (the paper's figures show a fixed, small count). ``distribution``
     "hppp" places the heads uniformly (an HPPP conditioned on its count); "clustered" places
-    them Gaussian (``sigma``) around ``clusters`` uniform centres, redrawn inside the region.
+    them Gaussian (``sigma``) around ``clusters`` uniform centres, a point outside the region
+    redrawn, at most :data:`~disk_cover.limits.MAX_RESAMPLE_ROUNDS` times (then
+    ParameterError: a sigma far beyond the region's size would loop for ever).
     With ``pairs=False``, ``n_pairs`` users and no pairs.
     """
     if isinstance(n_pairs, bool) or not isinstance(n_pairs, int) or n_pairs < 1:
@@ -91,11 +94,19 @@ def paper_setting(
         heads = np.empty((n_pairs, 2))
         todo = np.arange(n_pairs)
         which = rng.integers(0, clusters, size=n_pairs)
-        while todo.size:
+        for _ in range(MAX_RESAMPLE_ROUNDS):
+            if not todo.size:
+                break
             cand = centres[which[todo]] + rng.normal(0.0, sd, size=(todo.size, 2))
             inside = in_region(cand, reg)
             heads[todo[inside]] = cand[inside]
             todo = todo[~inside]
+        if todo.size:
+            raise ParameterError(
+                "sigma", sigma,
+                f"{todo.size} of {n_pairs} points still outside the region after "
+                f"MAX_RESAMPLE_ROUNDS = {MAX_RESAMPLE_ROUNDS} redraws: sigma too large for it",
+            )
     else:
         raise ParameterError("distribution", distribution, "must be 'hppp' or 'clustered'")
     if pairs:

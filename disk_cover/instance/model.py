@@ -47,6 +47,7 @@ from disk_cover.instance.validate import (
     user_radii_array,
     vector,
 )
+from disk_cover.limits import load_json
 from disk_cover.result import readonly
 
 __all__ = ["Instance", "load_instance", "save_instance", "SCHEMA_VERSION", "DEFAULT_ALTITUDE"]
@@ -128,8 +129,10 @@ class Instance:
             radius = number(src, "radius", plain(radius), positive=True)
         channel = self.channel
         if channel is not None:
+            if not isinstance(channel, dict):
+                raise InstanceError(src, "channel", channel, "must be an object")
             channel = dict(channel)
-            derived = channel_radius(channel, altitude, src)
+            derived = number(src, "radius", channel_radius(channel, altitude, src), positive=True)
             if radius is None:
                 radius = derived
         user_radii = self.user_radii
@@ -280,22 +283,9 @@ class Instance:
 
 
 def load_instance(path: str | os.PathLike[str]) -> Instance:
-    """Read and validate an instance file. Raises InstanceError naming the file."""
-    p = Path(path)
-    source = str(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(
-            source, "<file>", source, f"cannot read: {getattr(exc, 'strerror', None) or exc}"
-        ) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InstanceError(
-            source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}"
-        ) from None
-    return Instance.from_dict(data, source=source, name=p.stem)
+    """Read and validate an instance file within the caps of :mod:`disk_cover.limits`
+    (:func:`~disk_cover.limits.load_json`). Raises InstanceError naming the file."""
+    return Instance.from_dict(load_json(path), source=str(path), name=Path(path).stem)
 
 
 def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import DEFAULT_ALTITUDE, Instance
+from disk_cover.limits import MAX_USERS
 
 __all__ = [
     "hppp", "thomas", "add_pairs", "PAPER_REGION", "PAPER_RADIUS", "PAPER_ALTITUDE", "MAX_USERS",
@@ -41,8 +42,6 @@ PAPER_REGION = (0.0, 0.0, 2000.0, 2000.0)
 PAPER_RADIUS = 400.0
 """The coverage radius the paper's simulations use (section 4: R_C* = 430 m, rounded down)."""
 PAPER_ALTITUDE = 100.0
-MAX_USERS = 5_000_000
-"""Refuse to generate more users than this (memory)."""
 
 
 def as_region(region: Sequence[float]) -> NDArray[np.float64]:
@@ -80,7 +79,7 @@ def d2d_range_of(d2d_range: Sequence[float], region: NDArray[np.float64]) -> tup
 def expected_count(name: str, mean: float) -> None:
     if mean > MAX_USERS:
         raise ParameterError(
-            name, mean, f"expects {mean:.3g} users, more than the limit {MAX_USERS}"
+            name, mean, f"expects {mean:.3g} users, more than the cap MAX_USERS = {MAX_USERS}"
         )
 
 

@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
 from disk_cover.errors import InstanceError
+from disk_cover.limits import read_lines
 
 __all__ = ["TsplibInstance", "read_tsplib", "read_optima", "euc_2d_matrix", "tour_length"]
 
@@ -47,10 +48,7 @@ def read_tsplib(path: str | os.PathLike[str]) -> TsplibInstance:
     """Read a TSP file of EDGE_WEIGHT_TYPE EUC_2D; InstanceError naming the file, the
     field and the value on anything else."""
     source = str(path)
-    try:
-        lines = Path(path).read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(source, "<file>", source, f"cannot read: {exc}") from None
+    lines = read_lines(path)  # at most MAX_LINES, counted before any is parsed
     header: dict[str, str] = {}
     coords: list[tuple[float, float]] = []
     in_coords = False

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from disk_cover.errors import InstanceError
+from disk_cover.limits import MAX_ALTITUDE, MAX_COORDINATE, MAX_RADIUS, MAX_USERS, physical
 
 __all__ = [
     "is_number", "plain", "number", "point_list", "vector", "user_array", "origin_array",
@@ -34,7 +35,27 @@ def number(source: str, name: str, value: Any, *, positive: bool = False) -> flo
         raise InstanceError(source, name, value, "must be finite")
     if positive and value <= 0:
         raise InstanceError(source, name, value, "must be > 0")
+    cap = _CAPS.get(name.split("[")[0])
+    if cap is not None:
+        physical(source, name, float(value), cap[0], cap[1])
     return float(value)
+
+
+_CAPS = {
+    "radius": (MAX_RADIUS, "a radius"),
+    "altitude": (MAX_ALTITUDE, "an altitude"),
+    "origin": (MAX_COORDINATE, "a coordinate"),
+    "region": (MAX_COORDINATE, "a coordinate"),
+}
+
+
+def _in_range(src: str, name: str, arr: NDArray[np.float64], cap: float, what: str) -> None:
+    """Every entry of a finite array within +-cap (the first one beyond named)."""
+    bad = ~(np.abs(arr) <= cap)
+    if bad.any():
+        idx = tuple(int(k) for k in np.argwhere(bad)[0])
+        where = "".join(f"[{k}]" for k in idx)
+        physical(src, f"{name}{where}", float(arr[idx]), cap, what)
 
 
 def point_list(source: str, name: str, value: Any, width: int) -> NDArray[np.float64]:
@@ -47,6 +68,10 @@ def point_list(source: str, name: str, value: Any, width: int) -> NDArray[np.flo
             f"must be a list of [{', '.join('xy'[:width])}] lists"
             if width == 2
             else "must be a list",
+        )
+    if len(value) > MAX_USERS:
+        raise InstanceError(
+            source, name, f"<{len(value)} entries>", f"more than the cap MAX_USERS = {MAX_USERS}"
         )
     for i, row in enumerate(value):
         if not isinstance(row, list) or len(row) != width:
@@ -72,40 +97,58 @@ def vector(source: str, name: str, value: Any, length: int) -> NDArray[np.float6
 
 # ------------------------------------------------------------------ arrays (construction)
 def user_array(src: str, value: Any) -> NDArray[np.float64]:
-    """(n, 2) finite user positions, n >= 1."""
-    users = np.asarray(value, dtype=np.float64)
+    """(n, 2) finite user positions within +-MAX_COORDINATE, 1 <= n <= MAX_USERS."""
+    users = _floats(src, "users", value)
     if users.ndim != 2 or users.shape[1] != 2:
         raise InstanceError(src, "users", value, "must have shape (n, 2)")
     if users.shape[0] == 0:
         raise InstanceError(src, "users", [], "must hold at least one user")
+    if users.shape[0] > MAX_USERS:
+        raise InstanceError(
+            src, "users", f"<{users.shape[0]} users>", f"more than the cap MAX_USERS = {MAX_USERS}"
+        )
     if not np.isfinite(users).all():
         i, j = (int(k) for k in np.argwhere(~np.isfinite(users))[0])
         raise InstanceError(src, f"users[{i}][{j}]", float(users[i, j]), "must be finite")
+    _in_range(src, "users", users, MAX_COORDINATE, "a coordinate")
     return users
 
 
+def _floats(src: str, name: str, value: Any) -> NDArray[np.float64]:
+    """``value`` as a float array; InstanceError when it is not numbers (or overflows)."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InstanceError(src, name, value, f"must be numbers ({exc})") from None
+
+
 def origin_array(src: str, value: Any) -> NDArray[np.float64]:
-    origin = np.asarray(value, dtype=np.float64).reshape(-1)
+    origin = _floats(src, "origin", value).reshape(-1)
     if origin.shape != (2,) or not np.isfinite(origin).all():
         raise InstanceError(src, "origin", value, "must be two finite numbers")
+    _in_range(src, "origin", origin, MAX_COORDINATE, "a coordinate")
     return origin
 
 
 def user_radii_array(src: str, value: Any, n: int) -> NDArray[np.float64]:
-    """(n,) per-user radii, each finite and > 0."""
-    user_radii = np.asarray(value, dtype=np.float64).reshape(-1)
+    """(n,) per-user radii, each finite, > 0 and at most MAX_RADIUS."""
+    user_radii = _floats(src, "radii", value).reshape(-1)
     if user_radii.shape != (n,):
         raise InstanceError(src, "radii", value, f"must hold one radius per user ({n})")
     bad = ~(np.isfinite(user_radii) & (user_radii > 0))
     if bad.any():
         i = int(np.argmax(bad))
         raise InstanceError(src, f"radii[{i}]", float(user_radii[i]), "must be finite and > 0")
+    _in_range(src, "radii", user_radii, MAX_RADIUS, "a radius")
     return user_radii
 
 
 def pairs_array(src: str, value: Any, n: int) -> NDArray[np.int64]:
     """(p, 2) D2D pairs: indices in 0..n-1, no self-pair, each user in at most one pair."""
-    pairs = np.asarray(value, dtype=np.int64)
+    try:
+        pairs = np.asarray(value, dtype=np.int64)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InstanceError(src, "pairs", value, f"must be integer user indices ({exc})") from None
     if pairs.size == 0:
         pairs = np.zeros((0, 2), dtype=np.int64)
     if pairs.ndim != 2 or pairs.shape[1] != 2:
@@ -141,11 +184,12 @@ def region_array(
     if value is None:
         pts = np.vstack([users, origin])
         return np.concatenate([pts.min(axis=0), pts.max(axis=0)])
-    region = np.asarray(value, dtype=np.float64).reshape(-1)
+    region = _floats(src, "region", value).reshape(-1)
     if region.shape != (4,) or not np.isfinite(region).all():
         raise InstanceError(
             src, "region", value, "must be four finite numbers [xmin, ymin, xmax, ymax]"
         )
+    _in_range(src, "region", region, MAX_COORDINATE, "a coordinate")
     if region[0] > region[2] or region[1] > region[3]:
         raise InstanceError(src, "region", region.tolist(), "needs xmin <= xmax and ymin <= ymax")
     if not (region[0] <= origin[0] <= region[2] and region[1] <= origin[1] <= region[3]):
