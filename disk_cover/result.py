@@ -27,11 +27,13 @@ from numpy.typing import ArrayLike, DTypeLike, NDArray
 
 from disk_cover.errors import InternalError
 from disk_cover.status import Status
+from disk_cover.tolerance import LENGTH_RTOL
 
 __all__ = ["Result", "NoBound", "LengthResult", "relative_gap", "check_result", "readonly", "frozen_mapping"]
 
-#: Relative slack when comparing a float bound with a float objective.
-BOUND_RTOL = 1e-9
+#: Relative slack when comparing a float bound with a float objective (the one policy,
+#: :data:`disk_cover.tolerance.LENGTH_RTOL`; integer objectives and bounds compare exactly).
+BOUND_RTOL = LENGTH_RTOL
 
 
 def relative_gap(objective: float | None, bound: float | None) -> float | None:
@@ -58,12 +60,14 @@ def check_result(
     name: str, status: Status, objective: float | None, bound: float | None
 ) -> None:
     """The invariants every result holds, raised as :class:`InternalError` when broken:
-    a bound never above the objective, OPTIMAL only when the bound meets the objective."""
+    a bound never above the objective, OPTIMAL only when the bound meets the objective
+    (exactly for integers, within :data:`~disk_cover.tolerance.LENGTH_RTOL` for floats)."""
     if objective is None or bound is None:
         if status is Status.OPTIMAL and bound is None:
             raise InternalError(f"{name}: OPTIMAL without a proven bound")
         return
-    slack = BOUND_RTOL * max(1.0, abs(float(objective)))
+    integral = all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in (objective, bound))
+    slack = 0.0 if integral else BOUND_RTOL * max(1.0, abs(float(objective)))
     if float(bound) > float(objective) + slack:
         raise InternalError(f"{name}: bound {bound} above objective {objective}")
     if status is Status.OPTIMAL and float(bound) < float(objective) - slack:

@@ -20,12 +20,14 @@ from scipy.spatial import cKDTree
 
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance
+from disk_cover.tolerance import COVER_TOL
 
 __all__ = ["Coverage", "verify", "as_stops", "DEFAULT_TOL"]
 
-DEFAULT_TOL = 1e-6
-"""Metres of slack on every radius: stops computed in floating point (circle
-intersections, cone programs) may sit a rounding error outside the disk they belong to."""
+DEFAULT_TOL = COVER_TOL
+"""Metres of slack on every radius (:data:`disk_cover.tolerance.COVER_TOL`, the one policy):
+stops computed in floating point (circle intersections, cone programs) may sit a rounding
+error outside the disk they belong to."""
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,7 @@ from disk_cover.cover.reduce import reduce_bitsets
 from disk_cover.cover.units import first_members, row_of_users, unit_matrix, units
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance
-from disk_cover.verify import DEFAULT_TOL
+from disk_cover.tolerance import CHECK_TOL, COVER_TOL
 
 __all__ = [
     "LPBound",
@@ -89,16 +89,23 @@ def _linked_units(instance: Instance, users: NDArray[np.int64], d2d: bool) -> tu
     members = _with_partners(instance, users, d2d)
     kinds, unit_local = np.unique(unit_of_all[members], return_inverse=True)
     unit_local = unit_local.reshape(-1)
-    pairs = cKDTree(xy[members]).query_pairs(2.0 * float(radii[members].max()) + 2 * DEFAULT_TOL, output_type="ndarray")
+    pairs = cKDTree(xy[members]).query_pairs(_pair_reach(radii[members]), output_type="ndarray")
     if pairs.shape[0]:
         a, b = members[pairs[:, 0]], members[pairs[:, 1]]
         d = np.hypot(*(xy[a] - xy[b]).T)
-        close = d <= radii[a] + radii[b] + 2 * DEFAULT_TOL
+        close = d <= radii[a] + radii[b] + 2 * CHECK_TOL
         e = np.column_stack([unit_local[pairs[close, 0]], unit_local[pairs[close, 1]]])
         e = e[e[:, 0] != e[:, 1]]
     else:
         e = np.zeros((0, 2), dtype=np.int64)
     return unit_local, e.astype(np.int64), int(kinds.shape[0])
+
+
+def _pair_reach(radii: NDArray[np.float64]) -> float:
+    """The KD-tree query radius that finds every two users one disk of reach r + CHECK_TOL
+    can serve (with room for the query's own rounding)."""
+    reach = 2.0 * float(radii.max()) + 2 * CHECK_TOL
+    return reach * (1.0 + 1e-12) + CHECK_TOL
 
 
 def _maximal_independent_set(n: int, edges: NDArray[np.int64], priority: NDArray[np.float64]) -> NDArray[np.int64]:
@@ -157,7 +164,11 @@ def check_packing(instance: Instance, users: ArrayLike, *, d2d: bool = False) ->
     """Re-derive a packing certificate from coordinates: True iff no two of the listed users
     (d2d: of their units, a user with its partner) can be served by one disk, i.e. every two
     members of different listed units are more than r_i + r_j apart, and no unit is listed
-    twice. Then the bound is ``len(users)``."""
+    twice. Then the bound is ``len(users)``.
+
+    As strict as :func:`disk_cover.verify` and then some (docs/tolerance.md): two users count
+    as out of one disk's reach only when they are more than r_i + r_j + 2 CHECK_TOL apart,
+    where verify could serve both from one stop up to r_i + r_j + 2 COVER_TOL."""
     idx = np.asarray(users, dtype=np.int64).reshape(-1)
     if idx.size == 0:
         return True
@@ -173,14 +184,14 @@ def check_packing(instance: Instance, users: ArrayLike, *, d2d: bool = False) ->
     xy = np.asarray(instance.users)[members]
     radii = np.asarray(instance.radii)[members]
     group = unit_of[members]
-    pairs = cKDTree(xy).query_pairs(2.0 * float(radii.max()), output_type="ndarray")
+    pairs = cKDTree(xy).query_pairs(_pair_reach(radii), output_type="ndarray")
     if pairs.shape[0] == 0:
         return True
     a, b = pairs[:, 0], pairs[:, 1]
     other = group[a] != group[b]
     d = np.hypot(*(xy[a] - xy[b]).T)
-    # a stop covers w_u when ||s - w_u|| <= r_u + tol, so reach is r_i + r_j + 2 tol
-    return bool(np.all(d[other] > radii[a[other]] + radii[b[other]] + 2 * DEFAULT_TOL))
+    # verify covers w_u when ||s - w_u|| <= r_u + COVER_TOL; the check allows CHECK_TOL
+    return bool(np.all(d[other] > radii[a[other]] + radii[b[other]] + 2 * CHECK_TOL))
 
 
 # --------------------------------------------------------------------------- LP
@@ -248,8 +259,9 @@ def _row_cover(instance: Instance, rows: NDArray[np.int64], d2d: bool) -> sp.csc
     unit_of, n_units = units(instance, d2d)
     members = _with_partners(instance, rows, d2d)
     row_of_member = row_of_users(unit_of, n_units, unit_of[rows], members)
-    points = maximal_cell_points(xy[members], radii[members])
-    bits = coverage_bitsets(xy[members], radii[members], points, row_of_member, rows.shape[0], tol=DEFAULT_TOL)
+    reach = radii[members] + CHECK_TOL  # the certificates' reach (docs/tolerance.md)
+    points = maximal_cell_points(xy[members], reach)
+    bits = coverage_bitsets(xy[members], reach, points, row_of_member, rows.shape[0], tol=COVER_TOL)
     keep = reduce_bitsets(bits, points)
     return bits_to_matrix(bits[keep], rows.shape[0])
 
@@ -296,8 +308,11 @@ def check_lp_dual(instance: Instance, rows: ArrayLike, y: ArrayLike, *, d2d: boo
     if d2d:
         partner = np.asarray(instance.partner)[r]
         members = np.unique(np.r_[r, partner[partner >= 0]])
-    points = exact_points(xy[members], radii[members])
-    cover = coverage_of(xy[members], radii[members], points, tol=DEFAULT_TOL)
+    # every candidate of the disks of radius r + CHECK_TOL, covering within a further
+    # COVER_TOL: at least verify's reach r + COVER_TOL, so no stop verify accepts is missed
+    reach = radii[members] + CHECK_TOL
+    points = exact_points(xy[members], reach)
+    cover = coverage_of(xy[members], reach, points, tol=COVER_TOL)
     local = np.full(n_units, -1, dtype=np.int64)
     local[unit_of[r]] = np.arange(r.shape[0])
     # one row per listed unit: a candidate serves a unit once even when it covers both members

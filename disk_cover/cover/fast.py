@@ -131,10 +131,19 @@ def _bound(instance: Instance, d2d: bool, seed: int,
     if rounded is not None:
         pos = rounded.y > 0  # rows of y = 0 add nothing: the certificate is the rest
         checked = bnd.check_lp_dual(instance, rounded.rows[pos], rounded.y[pos], d2d=d2d)
-        if checked is None or checked < int(np.ceil(rounded.lp_value - 1e-9)):
+        if checked is not None and checked >= int(np.ceil(rounded.lp_value - 1e-9)):
+            return max(pack.value, checked), {"packing_bound": pack.value, "lp_bound": checked,
+                                              "lp_rows": rounded.lp_rows, "lp_columns": rounded.columns}
+        # the rounding's LP is over disks of radius r; its dual can fail the check at the
+        # certificates' reach r + CHECK_TOL (users within the tolerance band of tangency):
+        # refused, and the LP over every unit at that reach proves the bound instead
+        lp = bnd.lp_bound(instance, d2d=d2d)
+        pos = lp.y > 0
+        checked = bnd.check_lp_dual(instance, lp.rows[pos], lp.y[pos], d2d=d2d)
+        if checked is None or checked < lp.value:
             raise InternalError("fast_cover: LP dual certificate failed its check")
         return max(pack.value, checked), {"packing_bound": pack.value, "lp_bound": checked,
-                                          "lp_rows": rounded.lp_rows, "lp_columns": rounded.columns}
+                                          "lp_rows": int(lp.rows.shape[0]), "lp_refused": 1}
     xy = np.asarray(instance.users)
     unit_of, n_units = units(instance, d2d)
     first = np.zeros(n_units, dtype=np.int64)

@@ -80,7 +80,16 @@ class CoverResult:
 
     @property
     def optimal(self) -> bool:
-        return self.status is Status.OPTIMAL
+        """Proven optimal for (P1) itself: OPTIMAL with exact candidates (a grid's OPTIMAL
+        is optimal for the grid only)."""
+        return self.status is Status.OPTIMAL and self.bound_scope == "P1"
+
+    @property
+    def status_text(self) -> str:
+        """The status with what it proves: the status name for exact candidates,
+        ``<NAME>_GRID`` (``OPTIMAL_GRID``, ``TIME_LIMIT_GRID``, ``INFEASIBLE_GRID``) when the
+        result is about the grid problem only, the name to show in tables."""
+        return self.status.name + ("" if self.bound_scope == "P1" else "_GRID")
 
     @property
     def stats(self) -> Mapping[str, int]:
@@ -103,7 +112,7 @@ class CoverResult:
     def __repr__(self) -> str:
         mode = "d2d" if self.d2d else "strict"
         return (
-            f"CoverResult({self.status.name}, {mode}, objective={self.objective}, "
+            f"CoverResult({self.status_text}, {mode}, objective={self.objective}, "
             f"bound={self.bound} ({self.bound_scope}), runtime={self.runtime:.2f}s, "
             f"candidates {self.n_candidates}->{self.n_candidates_reduced}, "
             f"rows {self.n_rows}->{self.n_rows_reduced})"

@@ -278,7 +278,12 @@ class RowGeneration:
                     f"(first {check.unserved[:5].tolist()}); not returned"
                 )
             objective = int(stops.shape[0])
-            bound = min(s.best_bound, objective)
+            bound = int(s.best_bound)
+            if bound > objective:  # a bound above a verified cover: a bug, never clipped away
+                raise InternalError(
+                    f"row generation: proven bound {bound} above the verified cover of "
+                    f"{objective} stops ({o.scope} scope)"
+                )
         return CoverResult(
             stops=stops, status=status, objective=objective, bound=bound, bound_scope=o.scope,
             gap=relative_gap(objective, bound), runtime=self.budget.elapsed(), d2d=o.d2d,

@@ -42,12 +42,13 @@ from disk_cover.path.length_check import check_length_bound
 from disk_cover.path.targets import Targets, as_targets, essential_groups
 from disk_cover.result import check_result, relative_gap
 from disk_cover.status import Status
+from disk_cover.tolerance import LENGTH_RTOL
 
 __all__ = ["LengthBound", "ExactTrajectory", "length_lower_bound", "exact_trajectory", "hover_stops",
            "check_length_bound", "OPTIMAL_RTOL"]
 
 #: The relative gap under which a trajectory is reported OPTIMAL.
-OPTIMAL_RTOL = 1e-6
+OPTIMAL_RTOL = LENGTH_RTOL
 
 
 @dataclass(frozen=True)

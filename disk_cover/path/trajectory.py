@@ -59,6 +59,7 @@ from disk_cover.path.length_bounds import ExactTrajectory, exact_trajectory
 from disk_cover.path.targets import Targets, targets_of
 from disk_cover.result import BOUND_RTOL, check_result, frozen_mapping, relative_gap
 from disk_cover.status import Status
+from disk_cover.tolerance import length_slack
 from disk_cover.verify_trajectory import SERVICES, check_trajectory
 
 __all__ = ["TrajectoryResult", "shortest_trajectory"]
@@ -176,9 +177,9 @@ def _checked(
 
 
 def _bound_within(bound: float, length: float) -> float:
-    """A proven bound above a verified length is a bug, beyond rounding (1e-6 relative);
-    within rounding it is the length."""
-    if bound > length * (1 + 1e-6):
+    """A proven bound above a verified length is a bug, beyond rounding (LENGTH_RTOL
+    relative); within rounding it is the length."""
+    if bound > length + length_slack(length):
         raise InternalError(f"shortest_trajectory: bound {bound} above the length {length}")
     return min(bound, length)
 
