@@ -32,6 +32,28 @@ CASES = [
     ("schema", json.dumps({**GOOD, "schema": 9}), "schema"),
     ("origin", json.dumps({**GOOD, "region": [0, 0, 100, 100], "origin": [500, 5]}), "origin"),
 ]
+# hostile files (issue 26): each refused with the cap it breaks, one line, exit 2
+_DEEP = 200_000
+HOSTILE = [
+    ("deep", '{"schema": 1, "radius": 1, "users": ' + "[" * _DEEP + "]" * _DEEP + "}",
+     "<json>", "MAX_JSON_DEPTH"),
+    ("pairs1e30", json.dumps({**GOOD, "pairs": [[10**30, 1]]}), "<json>", "MAX_INT_DIGITS"),
+    ("coord400", '{"schema": 1, "radius": 5, "users": [[' + "9" * 400 + ', 0]]}', "<json>",
+     "MAX_INT_DIGITS"),
+    ("radius400", '{"schema": 1, "radius": ' + "9" * 400 + ', "users": [[0, 0]]}', "<json>",
+     "MAX_INT_DIGITS"),
+    ("coord5000", '{"schema": 1, "radius": 5, "users": [[' + "7" * 5000 + ', 0]]}', "<json>",
+     "MAX_INT_DIGITS"),
+    ("float400", '{"schema": 1, "radius": 5, "users": [[1.' + "5" * 400 + ', 0]]}', "<json>",
+     "MAX_NUMBER_CHARS"),
+    ("channel", json.dumps({"schema": 1, "users": [[0, 0]], "channel": "abc"}), "channel",
+     "must be an object"),
+    ("coord1e300", json.dumps({**GOOD, "users": [[1e300, 0.0], [1.0, 1.0]]}), "users[0][0]",
+     "physical range"),
+    ("radius1e300", json.dumps({**GOOD, "radius": 1e300}), "radius", "physical range"),
+    ("altitude", json.dumps({**GOOD, "altitude": 1e9}), "altitude", "physical range"),
+    ("origin1e300", json.dumps({**GOOD, "origin": [1e300, 0]}), "origin[0]", "physical range"),
+]
 
 
 def _run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
@@ -58,6 +80,21 @@ def test_check_command(
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
     assert str(bad) in lines[0] and f"'{field}'" in lines[0]
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(("label", "text", "field", "cap"), HOSTILE, ids=[c[0] for c in HOSTILE])
+def test_check_command_refuses_hostile_files_by_their_cap(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], label: str, text: str, field: str,
+    cap: str,
+) -> None:
+    bad = tmp_path / f"{label}.json"
+    bad.write_text(text)
+    code, _, err = _run(capsys, str(bad))
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and len(lines[0]) < 400, err[:500]
+    assert str(bad) in lines[0] and f"'{field}'" in lines[0] and cap in lines[0]
     assert "Traceback" not in err
 
 

@@ -233,12 +233,23 @@ def test_sweep_starts_at_3_stops_at_full_initial_coverage_and_returns_the_best()
 
 
 def test_final_path_insert_keeps_l_i_when_only_e_is_added() -> None:
-    for seed in range(10):
-        inst = paper_setting(seed=seed)
-        plan = kmeans_plan(inst, k=4, seed=seed, final_path="insert", d2d=True)
-        if plan.added and all(a.strategy is Strategy.E for a in plan.added):
-            assert plan.L_f == pytest.approx(plan.L_i)
-        assert plan.L_f >= plan.L_i - 1e-6  # inserting never shortens the trajectory
+    # three tight clusters (K = 3 puts one SP on each) and one lone user 30 m off the leg
+    # between the two lower clusters: it is within R of that leg, far from every SP, so
+    # strategy E (and only E) adds its foot on the leg, and inserting it leaves L_i as it is
+    rng = np.random.default_rng(0)
+    clusters = [np.array(c) + rng.uniform(-10, 10, size=(20, 2))
+                for c in ([500, 500], [1500, 500], [1500, 1500])]
+    users = np.vstack([*clusters, [[1000.0, 530.0]]])
+    inst = Instance(users=users, radius=100.0, region=[0, 0, 2000, 2000])
+    for seed in range(3):
+        plan = kmeans_plan(inst, k=3, seed=seed, final_path="insert", d2d=True)
+        assert [a.strategy for a in plan.added] == [Strategy.E]  # the branch under test ran
+        assert plan.added[0].user == 60
+        assert plan.L_f == pytest.approx(plan.L_i, rel=1e-12)
+        assert verify(inst, plan.stops, d2d=True).all_served
+    for seed in range(2):  # and on the paper's setting, inserting never shortens the path
+        plan = kmeans_plan(paper_setting(seed=seed), k=4, seed=seed, final_path="insert", d2d=True)
+        assert plan.L_f >= plan.L_i - 1e-6
 
 
 @given(

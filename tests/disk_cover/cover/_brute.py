@@ -24,8 +24,13 @@ def slack(users: np.ndarray, radii: np.ndarray, subset: list[int]) -> float:
     return float(np.asarray(t.value))
 
 
-def coverable_sets(instance: Instance, margin: float = 1e-3) -> tuple[np.ndarray, float]:
-    """coverable[mask] for every mask, and the smallest |t*| seen (to reject near-ties)."""
+NEAR_TIE = 1e-3
+"""Metres: a subset whose t* is within this of 0 is a near-tie (the brute force's own solver
+tolerance could decide it either way); callers draw another instance instead."""
+
+
+def coverable_sets(instance: Instance) -> tuple[np.ndarray, float]:
+    """coverable[mask] for every mask, and the smallest |t*| seen (compare with NEAR_TIE)."""
     users, radii, n = np.asarray(instance.users), np.asarray(instance.radii), instance.n
     ok = np.zeros(1 << n, dtype=bool)
     ok[0] = True
