@@ -29,8 +29,6 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -46,7 +44,7 @@ from disk_cover.energy import (
 )
 from disk_cover.energy.mission import Hover
 from disk_cover.errors import ParameterError
-from disk_cover.files import atomic_write_text
+from disk_cover.files import atomic_save_figure, atomic_write_text, inside, safe_name
 from disk_cover.instance.model import Instance
 
 PROG = "python -m bench.pareto"
@@ -153,18 +151,10 @@ def save_front_figure(front: Front, base: dict[str, dict[str, Any]], path: Path)
     ax.set_title(f"{front.instance} ({front.mode})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110, bbox_inches="tight")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
+        atomic_save_figure(fig, path, dpi=110, bbox_inches="tight")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def report(rec: dict[str, Any]) -> str:
@@ -254,7 +244,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             rec = front_record(front, base)
             records.append(rec)
             if front.points:
-                save_front_figure(front, base, out / f"{instance.name}-{mode}.png")
+                name = safe_name(f"{instance.name}-{mode}") + ".png"
+                save_front_figure(front, base, inside(out, name))
             atomic_write_text(out / "fronts.json", json.dumps(records, indent=1) + "\n")
             atomic_write_text(out / "fronts.csv", fronts_csv(records))
             print(report(rec), flush=True)

@@ -13,7 +13,6 @@ smallest to the largest seed's value.
 
 from __future__ import annotations
 
-import os
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -25,7 +24,7 @@ from matplotlib.figure import Figure
 from bench.methods import METHODS
 from bench.output import table_cell
 from bench.sweep_spec import MODES
-from disk_cover.files import atomic_write_text
+from disk_cover.files import atomic_save_figure, atomic_write_text
 
 __all__ = ["summary", "summary_markdown", "write_report"]
 
@@ -164,10 +163,7 @@ def _figure(
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, path)
-    return path
+    return atomic_save_figure(fig, path, dpi=110)
 
 
 def write_report(rows: Sequence[Mapping[str, Any]], out: Path, *, command: str = "") -> Path:

@@ -19,7 +19,11 @@ long MILP and a fast heuristic are scheduled, stored and resumed apart; the pric
 every task of an instance re-derives the (cheap) packing and LP bounds.
 
 The store (:mod:`bench.store`): one Parquet file per finished task in ``DIR/store``, written
-by this process as each task finishes, atomically. ``--resume`` skips the keys there, so a
+by this process as each task finishes, atomically; the temporary files a killed run left
+(``.*.tmp``) are removed when the next run starts. Every file name is a task key (a hash)
+or fixed; the default ``DIR`` is ``results/`` + :func:`~disk_cover.files.safe_name` of
+``sweep-<spec stem>``. ``python -m bench.sweep_kill`` kills a sweep with SIGKILL 20 times and
+checks that every file parses and ``--resume`` completes with no task lost or doubled. ``--resume`` skips the keys there, so a
 sweep that is stopped and started again does every task exactly once; a worker lost
 mid-task has its task rerun by the scheduler, and the row is stored once, when it arrives.
 A task that raises is a failed row (status FAILED, its one-line error in ``note``); the
@@ -54,7 +58,7 @@ from bench.store import Store
 from bench.sweep_spec import MODES, Spec, Task, load_spec
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError
-from disk_cover.files import atomic_write_text
+from disk_cover.files import atomic_write_text, clean_stale, safe_name
 
 __all__ = ["FAILED", "finalize", "main", "run_sweep", "run_task", "write_results", "SweepCounts"]
 
@@ -305,8 +309,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.workers < 1:
         raise ParameterError("--workers", args.workers, "must be >= 1")
     spec = load_spec(args.spec)
-    out = Path(args.out) if args.out else Path("results") / f"sweep-{Path(args.spec).stem}"
+    out = Path(args.out) if args.out else Path("results") / safe_name(f"sweep-{Path(args.spec).stem}")
     store = Store(out / "store")
+    for folder in (out, store.folder):  # what a killed run left half-written
+        clean_stale(folder)
     t0 = time.perf_counter()
     interrupted = False
     counts = SweepCounts(total=len(spec.tasks))
