@@ -4,8 +4,8 @@ a sweep with SIGKILL at random moments, then check what it left.
 The sweep (``python -m bench.sweep SPEC --out DIR/sweep``, default SPEC
 ``bench/sweeps/smoke.toml``) is started N times (default 20; the first without ``--resume``,
 the others with it); each run is killed, with its whole process group (the Dask workers
-too), after a random delay drawn uniformly from [MIN_DELAY, MIN_DELAY + SPAN] seconds after
-it started (seeded). After every kill, every file of the output folder must parse: each
+too), a random delay (uniform in [MIN_DELAY, MIN_DELAY + SPAN] s, seeded) after it stored
+its first row, so that the kills land while rows and the final tables are being written. After every kill, every file of the output folder must parse: each
 Parquet file of the store (pyarrow), ``results.csv`` (csv, its keys unique), ``report.md``
 (UTF-8), every PNG (its signature and matplotlib's reader); the temporary files a kill left
 (``.*.tmp``) are counted, and must be gone after the next run starts. Then one last
@@ -37,9 +37,12 @@ from disk_cover.cli import ArgumentParser, run
 from disk_cover.files import TMP_SUFFIX
 
 PROG = "python -m bench.sweep_kill"
-MIN_DELAY = 4.0
-"""Seconds before the earliest kill (the sweep's own start-up: imports, the Dask cluster)."""
-SPAN = 20.0
+MIN_DELAY = 0.0
+"""Seconds after a run's first stored row before the earliest kill."""
+SPAN = 8.0
+"""The kill's delay after that first row is uniform in [MIN_DELAY, MIN_DELAY + SPAN]."""
+MAX_WAIT = 600.0
+"""Seconds a run may take to store its first row before the kill comes anyway."""
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -101,8 +104,16 @@ def kill_and_resume(spec: Path, out: Path, *, kills: int, seed: int, workers: in
         delay = min_delay + rng.random() * span
         proc = _sweep(spec, out, workers, resume=k > 0)
         t0 = time.perf_counter()
-        while proc.poll() is None and time.perf_counter() - t0 < delay:
+        before = len(Store(out / "store").keys())
+        # the kill lands while rows are being stored: after this run's first row (or its
+        # end, or MAX_WAIT), plus the random delay
+        while (proc.poll() is None and len(Store(out / "store").keys()) == before
+               and time.perf_counter() - t0 < MAX_WAIT):
             time.sleep(0.05)
+        t1 = time.perf_counter()
+        while proc.poll() is None and time.perf_counter() - t1 < delay:
+            time.sleep(0.05)
+        delay = time.perf_counter() - t0
         finished = proc.poll() is not None
         if not finished:
             os.killpg(proc.pid, signal.SIGKILL)
@@ -116,7 +127,7 @@ def kill_and_resume(spec: Path, out: Path, *, kills: int, seed: int, workers: in
         rep.temporaries_left += temporaries
         stored = len(Store(out / "store").keys() & tasks)
         if echo:
-            print(f"kill {k + 1:2d}: after {delay:5.1f} s{' (run had ended)' if finished else ''}, "
+            print(f"kill {k + 1:2d}: {delay:5.1f} s after the start{' (run had ended)' if finished else ''}, "
                   f"{stored} of {len(tasks)} tasks stored, {temporaries} temporaries left, "
                   f"{len(problems)} files that do not parse", flush=True)
     final = _sweep(spec, out, workers, resume=True)
