@@ -15,6 +15,7 @@ The table is also written to ``DIR/hostile.md`` (default ``results/hostile/``).
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import random
@@ -109,7 +110,12 @@ def _cetsp_lines(box: Path) -> list[str]:
         line = "1 1 0 1 1\n" * 100_000
         for _ in range(100):
             fh.write(line)
-    return [PY, "-m", "disk_cover.instance.cetsp", str(path), "--out", str(box / "out" / "x.json")]
+    out = str(box / "out" / "x.json")
+    if importlib.util.find_spec("disk_cover.commands.convert") is not None:
+        return [PY, "-m", "disk_cover", "convert", str(path), "--from", "cetsp", "--out", out]
+    # before the convert command (the module's own entry point also prints runpy's warning
+    # that disk_cover imported it first: a second stderr line that is no traceback)
+    return [PY, "-m", "disk_cover.instance.cetsp", str(path), "--out", out]
 
 
 def _compare(name: str, methods: str = "greedy", link: bool = False,
