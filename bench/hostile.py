@@ -5,7 +5,8 @@ Each repro is a small file (or spec) and one command line. It runs in a fresh sa
 folder ``SANDBOX/a/b`` (its working directory) with ``--out SANDBOX/a/b/out`` where the
 command writes; afterwards every file of the sandbox outside ``out`` that was not there
 before is a write outside ``--out`` (so is any file at the absolute path an instance name
-points to). Printed per repro: wall time, the child's peak RSS (``wait4``), the exit
+points to), and so is any file outside ``out`` whose content changed (the target of a link
+planted in ``out``). Printed per repro: wall time, the child's peak RSS (``wait4``), the exit
 status, whether anything escaped, and the first line of stderr.
 
 Target (issue 26): each repro ends with a one-line error and exit status 2, or a normal
@@ -15,6 +16,7 @@ The table is also written to ``DIR/hostile.md`` (default ``results/hostile/``).
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import json
 import os
@@ -192,11 +194,20 @@ REPROS = [
 ]
 
 
-def _tree(root: Path) -> set[str]:
-    out = set()
+def _tree(root: Path) -> dict[str, str]:
+    """Every path under ``root`` (links not followed) and a digest of what it holds."""
+    out = {}
     for dirpath, dirnames, filenames in os.walk(root):
         for f in filenames + dirnames:
-            out.add(os.path.relpath(os.path.join(dirpath, f), root))
+            path = os.path.join(dirpath, f)
+            rel = os.path.relpath(path, root)
+            if os.path.islink(path):
+                out[rel] = "link:" + os.readlink(path)
+            elif os.path.isfile(path):
+                with open(path, "rb") as fh:
+                    out[rel] = hashlib.sha256(fh.read()).hexdigest()
+            else:
+                out[rel] = "dir"
     return out
 
 
@@ -244,9 +255,10 @@ def run_repro(repro: Repro, timeout: float) -> Outcome:
             time.sleep(0.02)
         seconds = time.perf_counter() - t0
         after = _tree(root)
-        escaped = sorted(p for p in after - before
-                         if not p.startswith(os.path.join("a", "b", "out"))
-                         and p != os.path.join("a", "b", ".stderr"))
+        mine = (os.path.join("a", "b", "out"), os.path.join("a", "b", ".stderr"))
+        # new or changed outside --out (a planted link's target written through counts)
+        escaped = sorted(p for p, digest in after.items()
+                         if not p.startswith(mine) and before.get(p) != digest)
         if _ABS.exists():
             escaped.append(str(_ABS))
         lines = [ln for ln in err.read_text(errors="replace").splitlines() if ln.strip()]
