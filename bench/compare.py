@@ -44,7 +44,6 @@ from bench.harness.executor import parallel_map
 from bench.harness.guard import guard
 from bench.harness.methods import BUILTIN, known_methods
 from bench.harness.output import (
-    RowLog,
     check_writable,
     markdown_table,
     print_table,
@@ -55,6 +54,7 @@ from bench.harness.output import (
 from disk_cover.cli import ArgumentParser, comma_list, run
 from disk_cover.energy.mission import hover_from_args
 from disk_cover.errors import ParameterError
+from disk_cover.files import Journal, atomic_write_text, clean_stale
 from disk_cover.instance.model import Instance, load_instance
 from disk_cover.planfile import PlanFile, file_sha256, load_plan
 from disk_cover.progress import Progress
@@ -191,7 +191,9 @@ class Results:
         self.files, self.instances, self.out, self.settings = list(files), instances, out, settings
         self.by_file: dict[str, list[Row]] = {}
         self.crashed: list[str] = []
-        self.log = RowLog(out / "results.jsonl")
+        clean_stale(out)  # the temporary files of a killed run
+        atomic_write_text(out / "results.jsonl", "")
+        self.log = Journal(out / "results.jsonl")
         write_results([], out)
 
     def rows(self) -> list[Row]:
@@ -199,7 +201,8 @@ class Results:
 
     def done(self, path: str, rows: list[Row]) -> None:
         self.by_file[path] = rows
-        self.log.append(rows)
+        for r in rows:
+            self.log.append(r.record())
         write_results(self.rows(), self.out)
 
     def failed(self, path: str, error: str) -> None:

@@ -31,7 +31,6 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -160,16 +159,11 @@ def plan_from_dict(data: Any, *, source: str = "<dict>") -> PlanFile:
 
 
 def load_plan(path: str | os.PathLike[str]) -> PlanFile:
-    """Read and validate a plan file; InstanceError naming the file, the field and the value."""
-    from disk_cover.instance.model import parse_json_text
+    """Read and validate a plan file within the caps of :mod:`disk_cover.limits` (size, JSON
+    depth, number length); InstanceError naming the file, the field and the value."""
+    from disk_cover.limits import load_json
 
-    source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(source, "<file>", source,
-                            f"cannot read: {getattr(exc, 'strerror', None) or exc}") from None
-    return plan_from_dict(parse_json_text(source, text), source=source)
+    return plan_from_dict(load_json(path), source=str(path))
 
 
 def _points(a: NDArray[np.float64]) -> list[list[float]]:

@@ -24,6 +24,7 @@ from bench.harness.methods import METHODS, Cover, MethodSpec, as_cover, resolve,
 from bench.harness.paths import Pathed, best_path, own_path
 from disk_cover.energy.mission import DEFAULT_HOVER, Hover, mission_columns
 from disk_cover.errors import ParameterError
+from disk_cover.files import inside, safe_name
 from disk_cover.instance.model import Instance, load_instance
 from disk_cover.planfile import PlanFile
 from disk_cover.result import relative_gap
@@ -320,15 +321,9 @@ def _figure(instance: Instance, d2d: bool, rows: Sequence[Row],
     save_plan_figure(
         instance,
         plan,
-        folder / f"{_safe(instance.name)}.png",
+        inside(folder, f"{safe_name(instance.name)}.png"),
         title=f"{instance.name}: {best.method} ({best.mode}), {best.stops} SPs, L = {best.path_length:.1f} m",
     )
-
-
-def _safe(name: str) -> str:
-    from bench.harness.output import safe_stem
-
-    return safe_stem(name)
 
 
 __all__ += ["plan_matches"]

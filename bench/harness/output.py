@@ -2,8 +2,10 @@
 
 Files in the output folder, each written atomically:
 
-    results.jsonl   one row per line, appended (flush + fsync) as each instance finishes,
-                    so an interrupted or failing run keeps every finished row
+    results.jsonl   one row per line, appended as each instance finishes by
+                    :class:`disk_cover.files.Journal` (each line ``{"row": ..., "crc32": ...}``,
+                    whole or absent after a kill), so an interrupted or failing run keeps
+                    every finished row; the other files are made from it
     results.json    every finished row (rewritten after each instance)
     results.csv     the same, CSV
     results.md      the same, a Markdown table
@@ -11,16 +13,14 @@ Files in the output folder, each written atomically:
     plans/          one plan file (disk_cover.planfile) per (instance, method, mode)
     run.json        what produced the run (disk_cover.runinfo)
 
-File names made from input (instance and method names) go through :func:`safe_stem`, so
-that no name can put a file outside the folder.
+File names made from input (instance and method names) go through
+:func:`disk_cover.files.safe_name` and :func:`disk_cover.files.inside`, so that no name can
+put a file outside the folder.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import os
-import re
 import sys
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
@@ -33,13 +33,12 @@ from bench.harness.evaluate import Row
 from bench.harness.guard import offences
 from bench.harness.methods import METHODS
 from disk_cover.errors import ParameterError
-from disk_cover.files import atomic_write_text, write_json_csv
+from disk_cover.files import atomic_write_text, inside, safe_name, write_json_csv
 
 __all__ = [
     "COLUMNS",
     "FILES",
-    "RowLog",
-    "check_writable",
+        "check_writable",
     "markdown_table",
     "print_table",
     "summary_markdown",
@@ -81,35 +80,6 @@ def check_writable(folder: Path, option: str = "--out") -> None:
         os.unlink(probe)
     except OSError as exc:
         raise ParameterError(option, str(folder), f"cannot write there ({exc.strerror or exc})") from None
-
-
-_UNSAFE = re.compile(r"[^A-Za-z0-9._+-]+")
-
-
-def safe_stem(name: str, limit: int = 80) -> str:
-    """A file-name stem made from ``name``: runs of characters other than letters, digits and
-    ``. _ + -`` become ``_``, no leading dot, at most ``limit`` characters; a stem that had
-    to change gets 8 hex digits of the name's sha256, so different names stay apart."""
-    stem = _UNSAFE.sub("_", name).lstrip(".") or "_"
-    if stem == name and len(stem) <= limit:
-        return stem
-    digest = hashlib.sha256(name.encode("utf-8", "surrogatepass")).hexdigest()[:8]
-    return f"{stem[: limit - 9]}-{digest}"
-
-
-class RowLog:
-    """results.jsonl: rows appended as they finish, each line flushed and fsynced."""
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        atomic_write_text(path, "")
-
-    def append(self, rows: Sequence[Row]) -> None:
-        with open(self.path, "a", encoding="utf-8") as fh:
-            for r in rows:
-                fh.write(json.dumps(r.record(), allow_nan=False) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
 
 
 def table_cell(value: Any, key: str, number: Callable[[float, str], str]) -> str:
@@ -235,8 +205,8 @@ def print_table(rows: Sequence[Row], out: Path) -> None:
 
 
 def plan_file_name(instance: str, method: str, mode: str) -> str:
-    """``<instance>__<method>__<mode>.json``, each part a :func:`safe_stem`."""
-    return f"{safe_stem(instance)}__{safe_stem(method)}__{safe_stem(mode)}.json"
+    """``<instance>__<method>__<mode>.json``, each part a :func:`disk_cover.files.safe_name`."""
+    return f"{safe_name(instance)}__{safe_name(method)}__{safe_name(mode)}.json"
 
 
 def write_plans(folder: Path, instance: Any, mode: str, covers: Mapping[str, Any],
@@ -251,7 +221,7 @@ def write_plans(folder: Path, instance: Any, mode: str, covers: Mapping[str, Any
     for row in rows:
         if row.method in pathed:  # a FAILED row has nothing to save
             plan = plan_of(instance, mode, row, covers[row.method], pathed[row.method][0], ref, hover)
-            save_plan(folder / plan_file_name(row.instance, row.method, mode), plan)
+            save_plan(inside(folder, plan_file_name(row.instance, row.method, mode)), plan)
 
 
 def plan_of(instance: Any, mode: str, row: Row, cover: Any, path: Any, ref: Mapping[str, str],

@@ -47,6 +47,7 @@ from disk_cover.instance.validate import (
     user_radii_array,
     vector,
 )
+from disk_cover.limits import load_json
 from disk_cover.result import readonly
 
 __all__ = ["Instance", "load_instance", "save_instance", "SCHEMA_VERSION", "DEFAULT_ALTITUDE"]
@@ -128,8 +129,10 @@ class Instance:
             radius = number(src, "radius", plain(radius), positive=True)
         channel = self.channel
         if channel is not None:
+            if not isinstance(channel, dict):
+                raise InstanceError(src, "channel", channel, "must be an object")
             channel = dict(channel)
-            derived = channel_radius(channel, altitude, src)
+            derived = number(src, "radius", channel_radius(channel, altitude, src), positive=True)
             if radius is None:
                 radius = derived
         user_radii = self.user_radii
@@ -280,30 +283,9 @@ class Instance:
 
 
 def load_instance(path: str | os.PathLike[str]) -> Instance:
-    """Read and validate an instance file. Raises InstanceError naming the file."""
-    p = Path(path)
-    source = str(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InstanceError(
-            source, "<file>", source, f"cannot read: {getattr(exc, 'strerror', None) or exc}"
-        ) from None
-    return Instance.from_dict(parse_json_text(source, text), source=source, name=p.stem)
-
-
-def parse_json_text(source: str, text: str) -> Any:
-    """Parsed JSON of a file's ``text``; InstanceError naming ``source`` when malformed."""
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InstanceError(
-            source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}"
-        ) from None
-    except RecursionError:
-        raise InstanceError(source, "<json>", "nesting", "nested too deeply to be an instance") from None
-    except ValueError as exc:  # a number too long to convert
-        raise InstanceError(source, "<json>", "a number", f"cannot be read: {exc}") from None
+    """Read and validate an instance file within the caps of :mod:`disk_cover.limits`
+    (:func:`~disk_cover.limits.load_json`). Raises InstanceError naming the file."""
+    return Instance.from_dict(load_json(path), source=str(path), name=Path(path).stem)
 
 
 def save_instance(instance: Instance, path: str | os.PathLike[str]) -> None:

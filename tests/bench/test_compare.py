@@ -15,6 +15,7 @@ import bench.compare as compare
 import bench.harness.methods as methods
 from disk_cover import load_instance
 from disk_cover.cli import run
+from disk_cover.files import Journal
 from disk_cover.status import Status
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -27,7 +28,9 @@ def small_files() -> list[Path]:
 
 
 def _jsonl(path: Path) -> list[dict]:  # type: ignore[type-arg]
-    return [json.loads(line) for line in path.read_text().splitlines()]
+    lines = [json.loads(line) for line in path.read_text().splitlines()]  # plain JSON Lines
+    assert Journal(path).read() == [line["row"] for line in lines]  # each with its CRC32
+    return [line["row"] for line in lines]
 
 
 def test_compare_on_small_instances(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
