@@ -16,15 +16,18 @@ nearest-segment choice and so the paper's figures.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
 
 from disk_cover.verify import as_stops
 
 __all__ = [
     "segment_distances",
+    "paired_segment_distances",
     "polyline_distance",
     "path_length",
     "nearest_segments",
@@ -54,6 +57,23 @@ def segment_distances(
     t = np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
     q = a[None, :, :] + t[:, :, None] * ab[None, :, :]
     d = np.linalg.norm(points[:, None, :] - q, axis=2)
+    return d, t
+
+
+def paired_segment_distances(
+    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`segment_distances` of point i to segment i only: points, a and b (p, 2);
+    returns two (p,) arrays, each entry computed by the same operations as the (i, i) entry
+    of the matrix (so equal to it bit for bit). O(p)."""
+    ab = b - a
+    ab2 = np.einsum("ij,ij->i", ab, ab)
+    ap = points - a
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.einsum("ik,ik->i", ap, ab) / ab2
+    t = np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
+    q = a + t[:, None] * ab
+    d = np.linalg.norm(points - q, axis=1)
     return d, t
 
 
@@ -121,10 +141,90 @@ def _greedy_walk(m: int, distances_from: Callable[[int], NDArray[np.float64]]) -
 def nearest_order(origin: ArrayLike, stops: ArrayLike) -> NDArray[np.int64]:
     """The paper's minimum path selection strategy: from ``origin`` ((2,)) always fly to the
     nearest unvisited stop of ``stops`` ((m, 2)), ties to the lower index. Returns the
-    (m,) visiting order. O(m^2) time, O(m) memory (no distance matrix)."""
+    (m,) visiting order.
+
+    Distances are ``np.linalg.norm(stops - here, axis=1)``, exactly as the plain O(m^2) walk
+    computes them (the tests keep that walk and compare): a KD-tree over the unvisited stops
+    (rebuilt once half of its points are visited) proposes the nearest ones, and every stop
+    whose tree distance is within a relative 1e-9 of the nearest unvisited one is measured
+    by that formula, the least (then the lowest index) chosen. About O(m log m) on spread
+    stops (0.3 s at 3 10^4), O(m) memory.
+    """
     o = np.asarray(origin, dtype=np.float64).reshape(2)
     s = as_stops(stops)
-    return _greedy_walk(s.shape[0], lambda j: np.linalg.norm(s - (o if j < 0 else s[j]), axis=1))
+    m = s.shape[0]
+    if m == 0:
+        return np.zeros(0, dtype=np.int64)
+    xs, ys = s[:, 0].tolist(), s[:, 1].tolist()
+    free = [True] * m
+    tree = cKDTree(s)
+    k0 = min(_WALK_NEIGHBOURS, m)
+    nn_d, nn_i = (a.reshape(m, k0).tolist() for a in tree.query(s, k=k0))
+    live = _LiveTree(s)
+    order: list[int] = []
+    hx, hy, here = float(o[0]), float(o[1]), -1
+    for _ in range(m):
+        near = None
+        if here >= 0:  # first the stop's precomputed neighbours
+            near = _within_reach(list(zip(nn_d[here], nn_i[here], strict=True)), free, k0 == m)
+        if near is None:
+            near = live.nearest_free(hx, hy, free)
+        # the formula of np.linalg.norm(stops - here, axis=1), in Python floats (the same
+        # IEEE operations), over every free stop the tree puts within reach
+        best, best_d = -1, math.inf
+        for i in near:
+            dx, dy = xs[i] - hx, ys[i] - hy
+            exact = math.sqrt(dx * dx + dy * dy)
+            if exact < best_d or (exact == best_d and i < best):
+                best, best_d = i, exact
+        order.append(best)
+        free[best] = False
+        live.dead += 1
+        hx, hy, here = xs[best], ys[best], best
+    return np.array(order, dtype=np.int64)
+
+
+_WALK_NEIGHBOURS = 17
+"""How many nearest stops :func:`nearest_order` looks up for every stop in one batch."""
+
+
+def _within_reach(near: list[tuple[float, int]], free: list[bool], complete: bool) -> list[int] | None:
+    """The free stops among ``near`` ((tree distance, index), nearest first) whose distance is
+    within a relative 1e-9 of the nearest free one's, or None when ``near`` cannot tell
+    (no free stop in it, or the list may end before that reach and is not ``complete``)."""
+    first = next((d for d, i in near if free[i]), None)
+    if first is None:
+        return None
+    reach = first * (1.0 + 1e-9) + 1e-12
+    if not complete and near[-1][0] <= reach:
+        return None
+    return [i for d, i in near if d <= reach and free[i]]
+
+
+class _LiveTree:
+    """A KD-tree over the stops not yet visited when it was built, rebuilt once half of its
+    stops are visited (``dead`` counts them); :meth:`nearest_free` asks it for ever more
+    neighbours until :func:`_within_reach` can answer."""
+
+    def __init__(self, s: NDArray[np.float64]) -> None:
+        self.s = s
+        self.ids = list(range(s.shape[0]))
+        self.tree = cKDTree(s)
+        self.dead = 0
+
+    def nearest_free(self, hx: float, hy: float, free: list[bool]) -> list[int]:
+        if self.dead > 32 and 2 * self.dead > len(self.ids):
+            self.ids = [i for i in self.ids if free[i]]
+            self.tree, self.dead = cKDTree(self.s[self.ids]), 0
+        k = min(8, len(self.ids))
+        while True:
+            dd, ii = self.tree.query((hx, hy), k=[*range(1, k + 1)])
+            ids = self.ids
+            near = [(d, ids[i]) for d, i in zip(dd.tolist(), ii.tolist(), strict=True)]
+            got = _within_reach(near, free, k == len(ids))
+            if got is not None:
+                return got
+            k = min(4 * k, len(ids))
 
 
 def nearest_order_matrix(dist: NDArray[np.float64]) -> NDArray[np.int64]:

@@ -14,21 +14,59 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import cKDTree
 
 from disk_cover.errors import ParameterError
-from disk_cover.geometry import nearest_segments, segment_distances
+from disk_cover.geometry import nearest_segments, paired_segment_distances
 from disk_cover.instance.model import Instance
 from disk_cover.plan import AddedStop, Strategy
-from disk_cover.verify import DEFAULT_TOL, as_stops, verify
+from disk_cover.verify import DEFAULT_TOL, as_stops
+from heuristics.pending import Pending
 
-__all__ = ["new_stop_for", "add_stop_points", "ORIGIN"]
+__all__ = ["new_stop_for", "new_stops", "add_stop_points", "STRATEGIES", "ORIGIN"]
 
 Segments = Literal["initial", "current"]
 UserOrder = Literal["distance", "index"]
 
 ORIGIN = -1
 """Index of the origin in a trajectory's list of SP indices."""
+
+
+STRATEGIES = (Strategy.E, Strategy.C, Strategy.D, Strategy.F)
+"""The strategies in the order of the codes :func:`new_stops` returns (0 = E, ..., 3 = F)."""
+
+
+def new_stops(
+    users: NDArray[np.float64],
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    is_last: NDArray[np.bool_],
+) -> tuple[NDArray[np.float64], NDArray[np.int8]]:
+    """:func:`new_stop_for` for p users at once: user i with segment (a[i], b[i]), radius
+    radii[i], B the last SP when is_last[i]. users, a, b (p, 2); radii, is_last (p,).
+
+    Returns the (p, 2) SPs and (p,) codes into :data:`STRATEGIES`. Every entry is computed by
+    the operations of the one-user rule (so the same numbers); O(p).
+    """
+    d, t = paired_segment_distances(users, a, b)
+    q = a + t[:, None] * (b - a)
+    r = radii[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        to_b = b - users
+        c = users + r * to_b / np.linalg.norm(to_b, axis=1)[:, None]
+        ab = b - a
+        ab2 = np.einsum("ij,ij->i", ab, ab)
+        along = np.einsum("ij,ij->i", users - a, ab) / ab2
+        foot = np.where((ab2 > 0)[:, None], a + along[:, None] * ab, a)  # on the line AB
+        to_foot = foot - users
+        on_line = np.linalg.norm(to_foot, axis=1) <= 1e-9 * np.maximum(1.0, radii)
+        to_foot = np.where(on_line[:, None], q - users, to_foot)
+        dd = users + r * to_foot / np.linalg.norm(to_foot, axis=1)[:, None]
+        via_c = np.linalg.norm(c - a, axis=1) + np.linalg.norm(b - c, axis=1)
+        via_d = np.linalg.norm(dd - a, axis=1) + np.linalg.norm(b - dd, axis=1)
+    code = np.where(d <= radii, 0, np.where(is_last, 3, np.where(via_c < via_d, 1, 2)))
+    point = np.where((code == 0)[:, None], q, np.where((code == 2)[:, None], dd, c))
+    return point, code.astype(np.int8)
 
 
 def new_stop_for(
@@ -52,79 +90,36 @@ def new_stop_for(
       |P - user|`` with P the foot of the perpendicular from the user on the line AB (the
       point of AB nearest the user if the user lies on that line), whichever gives the
       shorter |AX| + |XB| (ties to D).
+
+    One row of :func:`new_stops`, the rule step 4 applies to every user at once.
     """
-    p = np.asarray(user, dtype=np.float64).reshape(2)
-    pa = np.asarray(a, dtype=np.float64).reshape(2)
-    pb = np.asarray(b, dtype=np.float64).reshape(2)
-    d, t = segment_distances(p[None, :], pa[None, :], pb[None, :])
-    q = pa + t[0, 0] * (pb - pa)
-    if d[0, 0] <= radius:
-        return q, Strategy.E
-    to_b = pb - p
-    c = p + radius * to_b / np.linalg.norm(to_b)
-    if is_last:
-        return c, Strategy.F
-    ab = pb - pa
-    ab2 = float(ab @ ab)
-    foot = pa + (float((p - pa) @ ab) / ab2) * ab if ab2 > 0 else pa  # on the line AB
-    to_foot = foot - p
-    if np.linalg.norm(to_foot) <= 1e-9 * max(1.0, radius):  # the user is on the line AB
-        to_foot = q - p
-    dd = p + radius * to_foot / np.linalg.norm(to_foot)
-    via_c = np.linalg.norm(c - pa) + np.linalg.norm(pb - c)
-    via_d = np.linalg.norm(dd - pa) + np.linalg.norm(pb - dd)
-    if via_c < via_d:
-        return c, Strategy.C
-    return dd, Strategy.D
+    p, pa, pb = (np.asarray(v, dtype=np.float64).reshape(1, 2) for v in (user, a, b))
+    point, code = new_stops(p, pa, pb, np.array([float(radius)]), np.array([bool(is_last)]))
+    return point[0], STRATEGIES[int(code[0])]
 
 
-def _cheapest_gap(
-    chain: list[int], pts: dict[int, NDArray[np.float64]], x: NDArray[np.float64]
-) -> int:
-    """Position i in ``chain`` such that inserting x between chain[i] and chain[i + 1]
-    adds the least length (ties to the first)."""
-    c = np.array([pts[i] for i in chain])
-    u, v = c[:-1], c[1:]
-    extra = (
-        np.linalg.norm(u - x, axis=1)
-        + np.linalg.norm(v - x, axis=1)
-        - np.linalg.norm(v - u, axis=1)
-    )
-    return int(np.argmin(np.round(extra, 9)))
+class _Chain:
+    """The part of the trajectory between the ends A and B of one fixed segment, with the
+    SPs inserted into it: their points (A first, B last), the lengths of its legs, and the
+    inserted SPs' indices in flying order."""
 
+    def __init__(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
+        self.points = np.vstack([a, b])
+        self.legs = np.linalg.norm(self.points[1:] - self.points[:-1], axis=1)
+        self.inner: list[int] = []
 
-class _Coverage:
-    """Which users the SPs so far serve (``verify``'s rule in this mode), updated by each new
-    SP through a KD-tree ball query: O(log n + k) per SP instead of a pass over the users."""
-
-    def __init__(
-        self, instance: Instance, stops: NDArray[np.float64], d2d: bool, tol: float
-    ) -> None:
-        self.users, self.radii, self.partner = instance.users, instance.radii, instance.partner
-        self.d2d, self.tol = d2d, tol
-        self.covered = np.array(verify(instance, stops, tol=tol).covered, dtype=bool)
-        self.reach = (float(self.radii.max()) + tol) * (1.0 + 1e-9) + 1e-9
-        self._tree: cKDTree | None = None
-
-    def served(self, u: int) -> bool:
-        p = int(self.partner[u])
-        return bool(self.covered[u] or (self.d2d and p >= 0 and self.covered[p]))
-
-    def unserved(self) -> NDArray[np.int64]:
-        served = self.covered.copy()
-        if self.d2d:
-            has = self.partner >= 0
-            served[has] |= self.covered[self.partner[has]]
-        return np.flatnonzero(~served)
-
-    def add(self, point: NDArray[np.float64], u: int) -> None:
-        """The new SP ``point`` placed for user ``u`` (which it covers by construction)."""
-        if self._tree is None:
-            self._tree = cKDTree(self.users)
-        near = np.asarray(self._tree.query_ball_point(point, self.reach), dtype=np.int64)
-        dist = np.linalg.norm(self.users[near] - point, axis=1)
-        self.covered[near[dist <= self.radii[near] + self.tol]] = True
-        self.covered[u] = True
+    def insert(self, idx: int, x: NDArray[np.float64]) -> None:
+        """SP ``idx`` at ``x`` between the two consecutive points where it adds the least
+        length |ux| + |xv| - |uv|, rounded to 1e-9 m (ties to the first)."""
+        to_x = np.linalg.norm(self.points - x, axis=1)
+        extra = to_x[:-1] + to_x[1:] - self.legs
+        at = int(np.argmin(np.round(extra, 9)))
+        u, v = self.points[at], self.points[at + 1]
+        self.legs = np.concatenate(
+            [self.legs[:at], np.linalg.norm(np.array([x - u, v - x]), axis=1), self.legs[at + 1 :]]
+        )
+        self.points = np.insert(self.points, at + 1, x, axis=0)
+        self.inner.insert(at, idx)
 
 
 def _fixed_queue(
@@ -135,6 +130,20 @@ def _fixed_queue(
     if user_order == "index":
         return np.arange(pending.size)
     return np.argsort(dist, kind="stable")
+
+
+_SKIP_WINDOW = 256
+"""How many queued users the fixed-segment loop inspects at once for the next unserved one."""
+
+
+def _next_unserved(done: NDArray[np.bool_], head: int) -> int:
+    """The first position >= head whose user is not served yet (``done.size`` if none)."""
+    while head < done.size:
+        free = np.flatnonzero(~done[head : head + _SKIP_WINDOW])
+        if free.size:
+            return head + int(free[0])
+        head += _SKIP_WINDOW
+    return int(done.size)
 
 
 def add_stop_points(
@@ -161,68 +170,144 @@ def add_stop_points(
     gets :func:`new_stop_for` on its nearest segment, and the coverage is updated by the
     new SP before the next user is chosen. Every handled user is covered by its own SP
     (at distance at most R), so the loop ends after at most n SPs; in practice one per
-    uncovered patch. With ``segments="initial"`` (the default) the segments are fixed, so
-    the distances are computed once (O(n s)) and the loop walks one sorted queue, skipping
-    users served meanwhile; with ``"current"`` they are recomputed after every SP (O(n s)
-    per added SP). Coverage is updated by a KD-tree ball query around each new SP.
+    uncovered patch.
+
+    With ``segments="initial"`` (the default) the segments are fixed, so everything that
+    depends only on them is computed once, vectorised: each unserved user's nearest segment
+    (O(n s)), the queue (one stable sort) and the SP each user would get (:func:`new_stops`).
+    The loop then walks the queue, skipping users served meanwhile, and inserts each SP in its
+    segment's chain (O(length of that chain)). Coverage is updated through a grid over the
+    unserved users (:class:`heuristics.pending.Pending`), about O(1) amortised per SP. With
+    ``"current"`` the nearest segments are recomputed after every SP (O(n s) per added SP).
     ``deadline`` (a ``time.perf_counter()`` reading, or None): no SP is added after it, so
     users may be left unserved (the caller's ``verify`` says so).
     """
     base = as_stops(stops)
     traj = [int(i) for i in np.asarray(order, dtype=np.int64)]
-    m0 = base.shape[0]
-    if m0 == 0:
+    if base.shape[0] == 0:
         raise ParameterError("stops", stops, "step 4 needs at least one initial SP")
-    pts: dict[int, NDArray[np.float64]] = {i: base[i] for i in range(m0)}
+    cov = Pending(instance, base, d2d, tol)
+    step = _fixed_segments if segments == "initial" else _current_segments
+    return step(instance, base, traj, cov, origin_leg, user_order, deadline)
+
+
+def _chain_segments(chain: list[int], origin_leg: bool) -> list[tuple[int, int]]:
+    """The trajectory's segments (ORIGIN, chain[0]), (chain[0], chain[1]), ...; without the
+    origin's leg unless it is the only one."""
+    full = [ORIGIN, *chain]
+    segs = list(zip(full[:-1], full[1:], strict=True))
+    if not origin_leg and len(segs) > 1:
+        segs = segs[1:]
+    return segs
+
+
+def _ends(
+    seg_list: list[tuple[int, int]], pts: dict[int, NDArray[np.float64]]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    return np.array([pts[s[0]] for s in seg_list]), np.array([pts[s[1]] for s in seg_list])
+
+
+def _points(instance: Instance, base: NDArray[np.float64]) -> dict[int, NDArray[np.float64]]:
+    pts: dict[int, NDArray[np.float64]] = {i: base[i] for i in range(base.shape[0])}
     pts[ORIGIN] = np.asarray(instance.origin, dtype=np.float64)
-    users, radii = instance.users, instance.radii
+    return pts
 
-    def chain_segments(chain: list[int]) -> list[tuple[int, int]]:
-        full = [ORIGIN, *chain]
-        segs = list(zip(full[:-1], full[1:], strict=True))
-        if not origin_leg and len(segs) > 1:
-            segs = segs[1:]
-        return segs
 
-    def nearest(pending: NDArray[np.int64]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        a_pts = np.array([pts[s[0]] for s in seg_list])
-        b_pts = np.array([pts[s[1]] for s in seg_list])
-        return nearest_segments(users[pending], a_pts, b_pts)
-
-    seg_list = chain_segments(traj)  # with "initial", fixed for the whole loop
-    last_initial = traj[-1]
-    cov = _Coverage(instance, base, d2d, tol)
+def _fixed_segments(
+    instance: Instance,
+    base: NDArray[np.float64],
+    traj: list[int],
+    cov: Pending,
+    origin_leg: bool,
+    user_order: UserOrder,
+    deadline: float | None,
+) -> tuple[list[AddedStop], list[int]]:
+    """Step 4 on the initial trajectory's segments (see :func:`add_stop_points`)."""
+    m0 = base.shape[0]
+    seg_list = _chain_segments(traj, origin_leg)
+    a_pts, b_pts = _ends(seg_list, _points(instance, base))
+    pending = cov.users
+    dist, seg_of = nearest_segments(instance.users[pending], a_pts, b_pts)
+    queue = _fixed_queue(pending, dist, user_order)
+    rank = np.empty(pending.size, dtype=np.int64)  # place in ``pending`` -> place in queue
+    rank[queue] = np.arange(pending.size)
+    last = np.array([s[1] == traj[-1] for s in seg_list])
+    point, code = new_stops(
+        instance.users[pending], a_pts[seg_of], b_pts[seg_of], instance.radii[pending],
+        last[seg_of],
+    )  # fmt: skip
+    chains = [_Chain(a_pts[j], b_pts[j]) for j in range(len(seg_list))]
+    tail: list[int] = []  # F's, after the last SP
+    done = np.zeros(pending.size, dtype=bool)  # served, in queue order
     added: list[AddedStop] = []
-    pending = cov.unserved()
-    dist, seg_of = nearest(pending)
-    queue, head = _fixed_queue(pending, dist, user_order), 0
+    head = 0
     while deadline is None or time.perf_counter() <= deadline:
-        if segments == "current":
-            if not pending.size:
-                break
-            j = int(np.argmin(dist)) if user_order == "distance" else 0
-        else:  # coverage only grows: users served at the start never enter the queue
-            while head < queue.size and cov.served(int(pending[queue[head]])):
-                head += 1
-            if head == queue.size:
-                break
-            j = int(queue[head])
+        head = _next_unserved(done, head)
+        if head == done.size:
+            break
+        j = int(queue[head])
+        s, x = int(seg_of[j]), point[j].copy()
+        strategy = STRATEGIES[int(code[j])]
+        idx = m0 + len(added)
+        added.append(AddedStop(x, strategy, int(pending[j]), a_pts[s].copy(), b_pts[s].copy()))
+        if strategy is Strategy.F:
+            tail.append(idx)
+        else:
+            chains[s].insert(idx, x)
+        done[rank[cov.add(x, int(pending[j]))]] = True
+    full = [ORIGIN] if seg_list[0][0] == ORIGIN else [ORIGIN, seg_list[0][0]]
+    for (_, b), chain in zip(seg_list, chains, strict=True):
+        full += [*chain.inner, b]
+    return added, full[1:] + tail
+
+
+def _current_segments(
+    instance: Instance,
+    base: NDArray[np.float64],
+    traj: list[int],
+    cov: Pending,
+    origin_leg: bool,
+    user_order: UserOrder,
+    deadline: float | None,
+) -> tuple[list[AddedStop], list[int]]:
+    """Step 4 on the trajectory as updated by every SP (see :func:`add_stop_points`)."""
+    m0 = base.shape[0]
+    pts = _points(instance, base)
+    added: list[AddedStop] = []
+    while deadline is None or time.perf_counter() <= deadline:
+        pending = cov.unserved()
+        if not pending.size:
+            break
+        seg_list = _chain_segments(traj, origin_leg)
+        a_pts, b_pts = _ends(seg_list, pts)
+        dist, seg_of = nearest_segments(instance.users[pending], a_pts, b_pts)
+        j = int(np.argmin(dist)) if user_order == "distance" else 0
         u = int(pending[j])
         sa, sb = seg_list[int(seg_of[j])]
-        last = traj[-1] if segments == "current" else last_initial
-        point, strategy = new_stop_for(
-            users[u], pts[sa], pts[sb], float(radii[u]), is_last=sb == last
+        x, strategy = new_stop_for(
+            instance.users[u], pts[sa], pts[sb], float(instance.radii[u]), is_last=sb == traj[-1]
         )
         idx = m0 + len(added)
-        pts[idx] = point
-        added.append(AddedStop(point, strategy, u, pts[sa].copy(), pts[sb].copy()))
+        pts[idx] = x
+        added.append(AddedStop(x, strategy, u, pts[sa].copy(), pts[sb].copy()))
         traj = _insert(traj, idx, strategy, sa, sb, pts)
-        cov.add(point, u)
-        if segments == "current":
-            seg_list = chain_segments(traj)
-            pending = cov.unserved()
-            dist, seg_of = nearest(pending)
+        cov.add(x, u)
     return added, traj
+
+
+def _cheapest_gap(
+    chain: list[int], pts: dict[int, NDArray[np.float64]], x: NDArray[np.float64]
+) -> int:
+    """Position i in ``chain`` such that inserting x between chain[i] and chain[i + 1]
+    adds the least length (ties to the first)."""
+    c = np.array([pts[i] for i in chain])
+    u, v = c[:-1], c[1:]
+    extra = (
+        np.linalg.norm(u - x, axis=1)
+        + np.linalg.norm(v - x, axis=1)
+        - np.linalg.norm(v - u, axis=1)
+    )
+    return int(np.argmin(np.round(extra, 9)))
 
 
 def _insert(

@@ -7,7 +7,6 @@ trajectory for its ends and marks coverage by a KD-tree ball over every user; th
 O(m^2) walk. Do not "improve" this file: its only job is to be the old algorithm.
 """
 
-
 from __future__ import annotations
 
 import time
