@@ -19,8 +19,8 @@ from disk_cover.errors import ParameterError
 from disk_cover.geometry import nearest_segments, paired_segment_distances
 from disk_cover.instance.model import Instance
 from disk_cover.plan import AddedStop, Strategy
-from disk_cover.verify import DEFAULT_TOL, as_stops
-from heuristics.pending import Pending
+from disk_cover.verify import DEFAULT_TOL, as_stops, verify
+from heuristics.placed_stops import PlacedStops
 
 __all__ = ["new_stop_for", "new_stops", "add_stop_points", "STRATEGIES", "ORIGIN"]
 
@@ -132,18 +132,25 @@ def _fixed_queue(
     return np.argsort(dist, kind="stable")
 
 
-_SKIP_WINDOW = 256
-"""How many queued users the fixed-segment loop inspects at once for the next unserved one."""
+_WINDOW = 64
+"""How many queued users the fixed-segment loop settles per vectorised round."""
 
 
-def _next_unserved(done: NDArray[np.bool_], head: int) -> int:
-    """The first position >= head whose user is not served yet (``done.size`` if none)."""
-    while head < done.size:
-        free = np.flatnonzero(~done[head : head + _SKIP_WINDOW])
-        if free.size:
-            return head + int(free[0])
-        head += _SKIP_WINDOW
-    return int(done.size)
+class _Unserved:
+    """The users the initial SPs leave unserved (``verify``'s rule in the mode), by place:
+    their indices, locations, limits R_user + tol and, in d2d mode, the place of their partner
+    (the partner of an unserved user is unserved too: each user has at most one, neither is
+    covered), else -1."""
+
+    def __init__(self, instance: Instance, stops: NDArray[np.float64], d2d: bool, tol: float):
+        self.users = np.asarray(verify(instance, stops, d2d=d2d, tol=tol).unserved, np.int64)
+        self.xy = instance.users[self.users]
+        self.limit = instance.radii[self.users] + tol  # verify's threshold
+        at = np.full(instance.n, -1, dtype=np.int64)
+        at[self.users] = np.arange(self.users.size)
+        partner = instance.partner[self.users]
+        self.mate = np.where(partner >= 0, at[np.maximum(partner, 0)], -1) if d2d else at[:0] - 1
+        self.d2d = d2d
 
 
 def add_stop_points(
@@ -168,17 +175,21 @@ def add_stop_points(
     Loop: the unserved users (``verify``'s rule, with this mode's D2D relaxation) are
     handled one at a time, nearest the trajectory first (``user_order="distance"``); each
     gets :func:`new_stop_for` on its nearest segment, and the coverage is updated by the
-    new SP before the next user is chosen. Every handled user is covered by its own SP
-    (at distance at most R), so the loop ends after at most n SPs; in practice one per
-    uncovered patch.
+    new SP before the next user is chosen. A user counts as covered once an SP is within its
+    R + ``tol`` (``verify``'s test) or once it has been handled (its own SP covers it by
+    construction). Every handled user is covered by its own SP, so the loop ends after at
+    most n SPs; in practice one per uncovered patch.
 
     With ``segments="initial"`` (the default) the segments are fixed, so everything that
     depends only on them is computed once, vectorised: each unserved user's nearest segment
     (O(n s)), the queue (one stable sort) and the SP each user would get (:func:`new_stops`).
-    The loop then walks the queue, skipping users served meanwhile, and inserts each SP in its
-    segment's chain (O(length of that chain)). Coverage is updated through a grid over the
-    unserved users (:class:`heuristics.pending.Pending`), about O(1) amortised per SP. With
-    ``"current"`` the nearest segments are recomputed after every SP (O(n s) per added SP).
+    The loop then settles the queue in windows of 64 users: whether the SPs placed before the
+    window cover a user (and, in d2d mode, its partner) is one KD-tree question for the whole
+    window (:class:`heuristics.placed_stops.PlacedStops`), whether the SPs of the window's
+    earlier users do is one 64 x 64 distance matrix; only the choice, user by user, of who
+    gets an SP is sequential. Each SP is inserted in its segment's chain (O(length of that
+    chain)). About O(n log n + m (log m + chain)) in all, where the plain loop was O(n) per SP.
+    With ``"current"`` the nearest segments are recomputed after every SP (O(n s) per SP).
     ``deadline`` (a ``time.perf_counter()`` reading, or None): no SP is added after it, so
     users may be left unserved (the caller's ``verify`` says so).
     """
@@ -186,9 +197,9 @@ def add_stop_points(
     traj = [int(i) for i in np.asarray(order, dtype=np.int64)]
     if base.shape[0] == 0:
         raise ParameterError("stops", stops, "step 4 needs at least one initial SP")
-    cov = Pending(instance, base, d2d, tol)
+    todo = _Unserved(instance, base, d2d, tol)
     step = _fixed_segments if segments == "initial" else _current_segments
-    return step(instance, base, traj, cov, origin_leg, user_order, deadline)
+    return step(instance, base, traj, todo, origin_leg, user_order, deadline)
 
 
 def _chain_segments(chain: list[int], origin_leg: bool) -> list[tuple[int, int]]:
@@ -213,11 +224,19 @@ def _points(instance: Instance, base: NDArray[np.float64]) -> dict[int, NDArray[
     return pts
 
 
+def _within(
+    xy: NDArray[np.float64], limit: NDArray[np.float64], points: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """(b, w): SP i of ``points`` ((b, 2)) within ``limit`` of user j of ``xy`` ((w, 2)), by
+    ``np.linalg.norm(user - SP) <= limit`` (verify's test as step 4 applies it)."""
+    return np.linalg.norm(xy[None, :, :] - points[:, None, :], axis=2) <= limit[None, :]
+
+
 def _fixed_segments(
     instance: Instance,
     base: NDArray[np.float64],
     traj: list[int],
-    cov: Pending,
+    todo: _Unserved,
     origin_leg: bool,
     user_order: UserOrder,
     deadline: float | None,
@@ -226,46 +245,72 @@ def _fixed_segments(
     m0 = base.shape[0]
     seg_list = _chain_segments(traj, origin_leg)
     a_pts, b_pts = _ends(seg_list, _points(instance, base))
-    pending = cov.users
-    dist, seg_of = nearest_segments(instance.users[pending], a_pts, b_pts)
-    queue = _fixed_queue(pending, dist, user_order)
-    rank = np.empty(pending.size, dtype=np.int64)  # place in ``pending`` -> place in queue
-    rank[queue] = np.arange(pending.size)
+    dist, seg_of = nearest_segments(todo.xy, a_pts, b_pts)
+    queue = _fixed_queue(todo.users, dist, user_order)
     last = np.array([s[1] == traj[-1] for s in seg_list])
-    point, code = new_stops(
-        instance.users[pending], a_pts[seg_of], b_pts[seg_of], instance.radii[pending],
-        last[seg_of],
-    )  # fmt: skip
+    radii = instance.radii[todo.users]
+    point, code = new_stops(todo.xy, a_pts[seg_of], b_pts[seg_of], radii, last[seg_of])
     chains = [_Chain(a_pts[j], b_pts[j]) for j in range(len(seg_list))]
     tail: list[int] = []  # F's, after the last SP
-    done = np.zeros(pending.size, dtype=bool)  # served, in queue order
+    placed = PlacedStops(todo.users.size)
+    handled = np.zeros(todo.users.size, dtype=bool)
     added: list[AddedStop] = []
-    head = 0
-    while deadline is None or time.perf_counter() <= deadline:
-        head = _next_unserved(done, head)
-        if head == done.size:
-            break
-        j = int(queue[head])
-        s, x = int(seg_of[j]), point[j].copy()
-        strategy = STRATEGIES[int(code[j])]
-        idx = m0 + len(added)
-        added.append(AddedStop(x, strategy, int(pending[j]), a_pts[s].copy(), b_pts[s].copy()))
-        if strategy is Strategy.F:
-            tail.append(idx)
-        else:
-            chains[s].insert(idx, x)
-        done[rank[cov.add(x, int(pending[j]))]] = True
+    for head in range(0, queue.size, _WINDOW):
+        win = queue[head : head + _WINDOW]
+        xy, limit, spots = todo.xy[win], todo.limit[win], point[win]
+        served = placed.covers(xy, limit)  # by the SPs placed before this window
+        by_window = _within(xy, limit, spots)  # [i, j]: user i's SP covers user j
+        mate = todo.mate[win] if todo.d2d else np.full(win.size, -1)
+        if todo.d2d:
+            has = mate >= 0
+            mxy, mlimit = todo.xy[mate[has]], todo.limit[mate[has]]
+            served[has] |= placed.covers(mxy, mlimit)
+            mate_by_window = np.zeros_like(by_window)
+            mate_by_window[:, has] = _within(mxy, mlimit, spots)
+        hit = np.zeros(win.size, dtype=bool)  # covered by the SPs of this window so far
+        mine: list[int] = []
+        for i in range(win.size):
+            if served[i] or hit[i] or (mate[i] >= 0 and handled[mate[i]]):
+                continue
+            if deadline is not None and time.perf_counter() > deadline:
+                placed.add(spots[mine])
+                return added, _trajectory(seg_list, chains, tail)
+            j = int(win[i])
+            s, x = int(seg_of[j]), spots[i].copy()
+            strategy = STRATEGIES[int(code[j])]
+            idx = m0 + len(added)
+            added.append(
+                AddedStop(x, strategy, int(todo.users[j]), a_pts[s].copy(), b_pts[s].copy())
+            )
+            if strategy is Strategy.F:
+                tail.append(idx)
+            else:
+                chains[s].insert(idx, x)
+            handled[j] = True
+            mine.append(i)
+            hit |= by_window[i]
+            if todo.d2d:
+                hit |= mate_by_window[i]
+        placed.add(spots[mine])
+    return added, _trajectory(seg_list, chains, tail)
+
+
+def _trajectory(
+    seg_list: list[tuple[int, int]], chains: list[_Chain], tail: list[int]
+) -> list[int]:
+    """The SP indices in flying order (no origin): each segment's inserted SPs before its B,
+    then the F's."""
     full = [ORIGIN] if seg_list[0][0] == ORIGIN else [ORIGIN, seg_list[0][0]]
     for (_, b), chain in zip(seg_list, chains, strict=True):
         full += [*chain.inner, b]
-    return added, full[1:] + tail
+    return full[1:] + tail
 
 
 def _current_segments(
     instance: Instance,
     base: NDArray[np.float64],
     traj: list[int],
-    cov: Pending,
+    todo: _Unserved,
     origin_leg: bool,
     user_order: UserOrder,
     deadline: float | None,
@@ -273,16 +318,18 @@ def _current_segments(
     """Step 4 on the trajectory as updated by every SP (see :func:`add_stop_points`)."""
     m0 = base.shape[0]
     pts = _points(instance, base)
+    covered = np.zeros(todo.users.size, dtype=bool)
+    served = covered.copy()
     added: list[AddedStop] = []
     while deadline is None or time.perf_counter() <= deadline:
-        pending = cov.unserved()
+        pending = np.flatnonzero(~served)
         if not pending.size:
             break
         seg_list = _chain_segments(traj, origin_leg)
         a_pts, b_pts = _ends(seg_list, pts)
-        dist, seg_of = nearest_segments(instance.users[pending], a_pts, b_pts)
+        dist, seg_of = nearest_segments(todo.xy[pending], a_pts, b_pts)
         j = int(np.argmin(dist)) if user_order == "distance" else 0
-        u = int(pending[j])
+        u = int(todo.users[pending[j]])
         sa, sb = seg_list[int(seg_of[j])]
         x, strategy = new_stop_for(
             instance.users[u], pts[sa], pts[sb], float(instance.radii[u]), is_last=sb == traj[-1]
@@ -291,7 +338,12 @@ def _current_segments(
         pts[idx] = x
         added.append(AddedStop(x, strategy, u, pts[sa].copy(), pts[sb].copy()))
         traj = _insert(traj, idx, strategy, sa, sb, pts)
-        cov.add(x, u)
+        covered |= _within(todo.xy, todo.limit, x[None, :])[0]
+        covered[pending[j]] = True
+        served = covered.copy()
+        if todo.d2d:
+            has = todo.mate >= 0
+            served[has] |= covered[todo.mate[has]]
     return added, traj
 
 

@@ -20,7 +20,7 @@ from disk_cover.instance.generate import paper_setting
 from disk_cover.instance.model import load_instance
 from disk_cover.plan import Plan
 from heuristics.added_stops import add_stop_points, new_stop_for, new_stops
-from heuristics.pending import Pending
+from heuristics.placed_stops import PlacedStops
 from tests.heuristics import kmeans_reference as reference
 
 
@@ -159,27 +159,24 @@ def test_new_stops_row_by_row_is_the_one_user_rule() -> None:
     assert len(seen) == 4
 
 
-def test_pending_serves_whom_verify_says_the_sps_serve() -> None:
-    """The grid's coverage, SP by SP, against verify on all SPs so far (an independent count)."""
+def test_placed_stops_cover_whom_the_exact_test_says() -> None:
+    """PlacedStops.covers (KD-tree, band, latest SPs) against the formula over every SP, with
+    users put exactly on the limit of some SP so that the band is exercised."""
     rng = np.random.default_rng(3)
-    n = 2_000
-    inst = Instance(
-        users=rng.uniform(0, 2000, (n, 2)),
-        user_radii=rng.uniform(40, 160, n),
-        region=np.array([0, 0, 2000, 2000], dtype=float),
-        pairs=np.arange(n).reshape(-1, 2),
-    )
-    for d2d in (False, True):
-        stops = [np.array([1000.0, 1000.0])]
-        cov = Pending(inst, np.array(stops), d2d, 1e-6)
-        for _ in range(40):
-            u = int(rng.choice(cov.unserved()))
-            step = rng.normal(size=2)
-            x = inst.users[u] + step * (0.99 * inst.radii[u] / np.linalg.norm(step))
-            newly = cov.add(x, u)
-            stops.append(x)
-            truth = verify(inst, np.array(stops), d2d=d2d).unserved
-            assert np.array_equal(cov.unserved(), truth) and u in cov.users[newly]
+    placed = PlacedStops(3_000, rebuild=100)
+    sps = np.zeros((0, 2))
+    for _ in range(12):
+        new = np.round(rng.uniform(0, 2000, (rng.integers(1, 250), 2)))
+        placed.add(new)
+        sps = np.vstack([sps, new])
+        xy = np.round(rng.uniform(0, 2000, (500, 2)))
+        limit = rng.choice([50.0, 100.0], 500)
+        pick = rng.integers(0, sps.shape[0], 100)
+        xy[:100] = sps[pick] + [[30.0, 40.0]]  # at exactly 50 m from an SP
+        limit[:100] = 50.0
+        truth = (np.linalg.norm(xy[:, None, :] - sps[None], axis=2) <= limit[:, None]).any(axis=1)
+        assert np.array_equal(placed.covers(xy, limit), truth) and len(placed) == sps.shape[0]
+        assert truth[:100].all()
 
 
 def test_nearest_order_is_the_plain_walk() -> None:
