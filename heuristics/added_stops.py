@@ -9,6 +9,7 @@ in :mod:`heuristics.kmeans`.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Literal
 
@@ -100,26 +101,44 @@ def new_stop_for(
 
 class _Chain:
     """The part of the trajectory between the ends A and B of one fixed segment, with the
-    SPs inserted into it: their points (A first, B last), the lengths of its legs, and the
-    inserted SPs' indices in flying order."""
+    SPs inserted into it: their coordinates (A first, B last, in growable arrays), the
+    lengths of its legs, and the inserted SPs' indices in flying order. Lengths are
+    ``sqrt(dx * dx + dy * dy)``, the operations of ``np.linalg.norm(..., axis=1)``."""
 
     def __init__(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
-        self.points = np.vstack([a, b])
-        self.legs = np.linalg.norm(self.points[1:] - self.points[:-1], axis=1)
+        self.x, self.y, self.legs = np.empty(16), np.empty(16), np.empty(16)
+        self.x[:2], self.y[:2] = (a[0], b[0]), (a[1], b[1])
+        self.legs[0] = _length(float(b[0] - a[0]), float(b[1] - a[1]))
+        self.n = 2
         self.inner: list[int] = []
 
-    def insert(self, idx: int, x: NDArray[np.float64]) -> None:
-        """SP ``idx`` at ``x`` between the two consecutive points where it adds the least
+    def insert(self, idx: int, point: NDArray[np.float64]) -> None:
+        """SP ``idx`` at ``point`` between the two consecutive points where it adds the least
         length |ux| + |xv| - |uv|, rounded to 1e-9 m (ties to the first)."""
-        to_x = np.linalg.norm(self.points - x, axis=1)
-        extra = to_x[:-1] + to_x[1:] - self.legs
-        at = int(np.argmin(np.round(extra, 9)))
-        u, v = self.points[at], self.points[at + 1]
-        self.legs = np.concatenate(
-            [self.legs[:at], np.linalg.norm(np.array([x - u, v - x]), axis=1), self.legs[at + 1 :]]
+        n, px, py = self.n, float(point[0]), float(point[1])
+        dx, dy = self.x[:n] - px, self.y[:n] - py
+        to_x = np.sqrt(dx * dx + dy * dy)
+        at = int(np.argmin(np.round(to_x[:-1] + to_x[1:] - self.legs[: n - 1], 9)))
+        if n == self.x.size:
+            self.x, self.y, self.legs = (
+                np.concatenate([v, np.empty(n)]) for v in (self.x, self.y, self.legs)
+            )
+        ux, uy, vx, vy = (
+            float(self.x[at]),
+            float(self.y[at]),
+            float(self.x[at + 1]),
+            float(self.y[at + 1]),
         )
-        self.points = np.insert(self.points, at + 1, x, axis=0)
+        self.x[at + 2 : n + 1], self.y[at + 2 : n + 1] = self.x[at + 1 : n], self.y[at + 1 : n]
+        self.x[at + 1], self.y[at + 1] = px, py
+        self.legs[at + 2 : n] = self.legs[at + 1 : n - 1]
+        self.legs[at], self.legs[at + 1] = _length(px - ux, py - uy), _length(vx - px, vy - py)
+        self.n = n + 1
         self.inner.insert(at, idx)
+
+
+def _length(dx: float, dy: float) -> float:
+    return math.sqrt(dx * dx + dy * dy)
 
 
 def _fixed_queue(
