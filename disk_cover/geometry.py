@@ -166,7 +166,7 @@ def nearest_order(origin: ArrayLike, stops: ArrayLike) -> NDArray[np.int64]:
     for _ in range(m):
         near = None
         if here >= 0:  # first the stop's precomputed neighbours
-            near = _within_reach(list(zip(nn_d[here], nn_i[here], strict=True)), free, k0 == m)
+            near = _within_reach(nn_d[here], nn_i[here], free, k0 == m)
         if near is None:
             near = live.nearest_free(hx, hy, free)
         # the formula of np.linalg.norm(stops - here, axis=1), in Python floats (the same
@@ -188,17 +188,20 @@ _WALK_NEIGHBOURS = 17
 """How many nearest stops :func:`nearest_order` looks up for every stop in one batch."""
 
 
-def _within_reach(near: list[tuple[float, int]], free: list[bool], complete: bool) -> list[int] | None:
-    """The free stops among ``near`` ((tree distance, index), nearest first) whose distance is
-    within a relative 1e-9 of the nearest free one's, or None when ``near`` cannot tell
-    (no free stop in it, or the list may end before that reach and is not ``complete``)."""
-    first = next((d for d, i in near if free[i]), None)
-    if first is None:
-        return None
-    reach = first * (1.0 + 1e-9) + 1e-12
-    if not complete and near[-1][0] <= reach:
-        return None
-    return [i for d, i in near if d <= reach and free[i]]
+def _within_reach(
+    dist: list[float], near: list[int], free: list[bool], complete: bool
+) -> list[int] | None:
+    """The free stops among ``near`` (nearest first, at tree distances ``dist``) whose
+    distance is within a relative 1e-9 of the nearest free one's, or None when ``near``
+    cannot tell (no free stop in it, or it may end before that reach and is not
+    ``complete``)."""
+    for j, i in enumerate(near):
+        if free[i]:
+            reach = dist[j] * (1.0 + 1e-9) + 1e-12
+            if not complete and dist[-1] <= reach:
+                return None
+            return [near[t] for t in range(j, len(near)) if dist[t] <= reach and free[near[t]]]
+    return None
 
 
 class _LiveTree:
@@ -220,8 +223,7 @@ class _LiveTree:
         while True:
             dd, ii = self.tree.query((hx, hy), k=[*range(1, k + 1)])
             ids = self.ids
-            near = [(d, ids[i]) for d, i in zip(dd.tolist(), ii.tolist(), strict=True)]
-            got = _within_reach(near, free, k == len(ids))
+            got = _within_reach(dd.tolist(), [ids[i] for i in ii.tolist()], free, k == len(ids))
             if got is not None:
                 return got
             k = min(4 * k, len(ids))

@@ -161,8 +161,8 @@ class _Unserved:
     (the partner of an unserved user is unserved too: each user has at most one, neither is
     covered), else -1."""
 
-    def __init__(self, instance: Instance, stops: NDArray[np.float64], d2d: bool, tol: float):
-        self.users = np.asarray(verify(instance, stops, d2d=d2d, tol=tol).unserved, np.int64)
+    def __init__(self, instance: Instance, unserved: NDArray[np.int64], d2d: bool, tol: float):
+        self.users = np.asarray(unserved, dtype=np.int64)
         self.xy = instance.users[self.users]
         self.limit = instance.radii[self.users] + tol  # verify's threshold
         at = np.full(instance.n, -1, dtype=np.int64)
@@ -216,7 +216,7 @@ def add_stop_points(
     traj = [int(i) for i in np.asarray(order, dtype=np.int64)]
     if base.shape[0] == 0:
         raise ParameterError("stops", stops, "step 4 needs at least one initial SP")
-    todo = _Unserved(instance, base, d2d, tol)
+    todo = _Unserved(instance, verify(instance, base, d2d=d2d, tol=tol).unserved, d2d, tol)
     step = _fixed_segments if segments == "initial" else _current_segments
     return step(instance, base, traj, todo, origin_leg, user_order, deadline)
 

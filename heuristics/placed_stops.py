@@ -42,7 +42,9 @@ class PlacedStops:
         self._points[self._count : self._count + b] = points
         self._count += b
         if self._count - self._built >= self._rebuild:
-            self._tree = cKDTree(self._points[: self._count])
+            # sliding-midpoint, uncompacted: about half the build time, and no slower to ask
+            pts = self._points[: self._count]
+            self._tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
             self._built = self._count
 
     def covers(self, xy: NDArray[np.float64], limit: NDArray[np.float64]) -> NDArray[np.bool_]:
