@@ -6,7 +6,9 @@ folder ``SANDBOX/a/b`` (its working directory) with ``--out SANDBOX/a/b/out`` wh
 command writes; afterwards every file of the sandbox outside ``out`` that was not there
 before is a write outside ``--out`` (so is any file at the absolute path an instance name
 points to), and so is any file outside ``out`` whose content changed (the target of a link
-planted in ``out``). Printed per repro: wall time, the child's peak RSS (``wait4``), the exit
+planted in ``out``). Printed per repro: wall time, the command's peak RSS (its VmHWM, read
+every 20 ms while it runs: ``wait4``'s ru_maxrss carries over the largest earlier child on
+Linux, so it is not used), the exit
 status, whether anything escaped, and the first line of stderr.
 
 Target (issue 26): each repro ends with a one-line error and exit status 2, or a normal
@@ -70,6 +72,7 @@ def _check(file: Path) -> list[str]:
 def _cover(radius: float) -> Callable[[Path], list[str]]:
     def make(box: Path) -> list[str]:
         f = _instance(box / "big.json", users=_users(1600), radius=radius)
+        (box / "out").mkdir()  # --out is a file here; its folder exists
         return [PY, "-m", "disk_cover.cover", str(f), "--time-limit", "2", "--quiet",
                 "--out", str(box / "out" / "cover.json")]
     return make
@@ -227,6 +230,18 @@ class Outcome:
                 and self.rss_mb <= TARGET_RSS_MB and not self.escaped)
 
 
+def _hwm_kb(pid: int) -> int:
+    """The process's own peak resident memory so far (VmHWM, kB; 0 once it has exited)."""
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
 def run_repro(repro: Repro, timeout: float) -> Outcome:
     root = Path(tempfile.mkdtemp(prefix=f"hostile-{repro.name}-"))
     box = root / "a" / "b"
@@ -242,7 +257,9 @@ def run_repro(repro: Repro, timeout: float) -> Outcome:
                                     start_new_session=True)
         pid = proc.pid
         status: int | str
+        peak_kb = 0
         while True:
+            peak_kb = max(peak_kb, _hwm_kb(pid))
             got, st, usage = os.wait4(pid, os.WNOHANG)
             if got:
                 status = os.waitstatus_to_exitcode(st)
@@ -265,7 +282,7 @@ def run_repro(repro: Repro, timeout: float) -> Outcome:
         first = lines[0] if lines else ""
         if isinstance(status, int) and status == 2 and len(lines) != 1:
             first = f"[{len(lines)} lines] {first}"
-        return Outcome(repro.name, seconds, usage.ru_maxrss / 1024.0, status, escaped, first)
+        return Outcome(repro.name, seconds, peak_kb / 1024.0, status, escaped, first)
     finally:
         shutil.rmtree(root, ignore_errors=True)
         shutil.rmtree(_ABS, ignore_errors=True)
