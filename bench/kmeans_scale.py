@@ -34,7 +34,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from bench.output import check_writable
+from bench.harness.output import check_writable
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text, write_json_csv

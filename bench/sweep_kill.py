@@ -31,7 +31,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from bench.store import Store
+from bench.harness.store import Store
 from bench.sweep_spec import load_spec
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.files import TMP_SUFFIX
