@@ -75,6 +75,9 @@ class Row:
         INCOMPLETE; FAILED when the method raised.
     claimed_bound: a lower bound on the SP count that a method claims without a proof of
         this toolkit's (a third-party method's ``.bound``), or None.
+    status_text: the status with what it proves, as the tables show it: ``OPTIMAL_GRID`` for
+        the grid MILP (optimal over its grid only; its SP ratio against the proven bound
+        can exceed 1), else the status's name.
     note: what proves the bound, a time limit hit, a grid-only optimum, an error.
     """
 
@@ -102,6 +105,7 @@ class Row:
     unserved: int = 0
     own_energy_kj: float | None = None
     claimed_bound: float | None = None
+    status_text: str = ""
 
     def record(self) -> dict[str, Any]:
         """The row as plain JSON values (the status by name)."""
@@ -255,7 +259,7 @@ def failed_rows(instance: Instance, mode: str, method: str, error: str) -> Row:
     """The row of a method (or a whole instance) that raised: FAILED, the error in the note."""
     return Row(instance.name, method, mode, instance.n, 0, None, None, None, "-", None, None,
                None, None, None, None, None, None, 0.0, False, Status.FAILED, error,
-               unserved=instance.n)
+               unserved=instance.n, status_text=Status.FAILED.name)
 
 
 def _mode_rows(instance: Instance, mode: str, covers: Mapping[str, Cover | str],
@@ -303,6 +307,7 @@ def _row(instance: Instance, mode: str, name: str, cover: Cover, pathed: tuple[P
         verified=verified, status=status, note="; ".join(s for s in notes if s),
         unserved=unserved, own_energy_kj=own["energy_kj"],
         claimed_bound=cover.bound if cover.bound is not None and not cover.bound_proven else None,
+        status_text=cover.status_text if cover.status_text and status is cover.status else status.name,
     )
 
 

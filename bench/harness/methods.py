@@ -65,6 +65,8 @@ class Cover:
         and fast cover, else the method's claim, or None. The grid MILP's bound bounds the
         grid problem only and is never reported here.
     bound_proven: whether this toolkit proves ``bound``.
+    status_text: the status with what it proves (``OPTIMAL_GRID``: optimal for the grid MILP's
+        candidates only), or None for the status's own name.
     runtime: seconds.
     note: anything worth a word in the table (a time limit hit, a bound of the grid only).
     length_bound: a proven lower bound (metres) on the length of any open trajectory from the
@@ -80,6 +82,7 @@ class Cover:
     note: str = ""
     length_bound: float | None = None
     bound_proven: bool = False
+    status_text: str | None = None
 
 
 @dataclass(frozen=True)
@@ -156,7 +159,7 @@ def _milp(candidates: str) -> Method:
             note = (note + "; " if note else "") + "time limit"
         stops = np.asarray(res.stops, dtype=np.float64).reshape(-1, 2)
         return Cover(stops, False, res.status, bound, res.runtime, note,
-                     bound_proven=bound is not None)
+                     bound_proven=bound is not None, status_text=res.status_text)
 
     return milp
 

@@ -50,7 +50,7 @@ COLUMNS = [
     "instance", "method", "mode", "users", "stops", "lower_bound", "sp_ratio", "path_length",
     "path_method", "path_ratio", "path_lower_bound", "path_gap", "energy_kj", "mission_s",
     "own_length", "path_opt", "own_path_ratio", "runtime_s",
-    "verified", "status", "note", "unserved", "own_energy_kj", "claimed_bound",
+    "verified", "status", "note", "unserved", "own_energy_kj", "claimed_bound", "status_text",
 ]  # fmt: skip
 FILES = ("results.jsonl", "results.json", "results.csv", "results.md", "summary.md")
 SUMMARY_COLUMNS = [
@@ -175,9 +175,9 @@ SHOWN = {
     "path_method": "path by",
     "path_ratio": "path/best", "path_gap": "path gap", "energy_kj": "kJ",
     "runtime_s": "s", "verified": "ok",
-    "status": "status",
+    "status_text": "status",
 }  # fmt: skip
-LEFT = ("instance", "method", "mode", "path_method", "status")
+LEFT = ("instance", "method", "mode", "path_method", "status_text")
 
 
 def print_table(rows: Sequence[Row], out: Path) -> None:

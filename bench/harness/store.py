@@ -48,6 +48,7 @@ SCHEMA = pa.schema(
         ("unserved", pa.int64()),
         ("own_energy_kj", pa.float64()),
         ("claimed_bound", pa.float64()),
+        ("status_text", pa.string()),
         ("key", pa.string()),
         ("family", pa.string()),
         ("label", pa.string()),

@@ -218,3 +218,27 @@ def test_bad_options(tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: 
     assert stop.value.code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert extra[1] in err
     assert not (tmp_path / "results.json").exists()
+
+
+@pytest.mark.parametrize("name", ["../../escaped", "/tmp/abs/escaped", "ü/../ø", "x" * 300])
+def test_no_file_lands_outside_out(tmp_path: Path, name: str) -> None:
+    src = json.loads(small_files()[0].read_text())
+    src["name"] = name
+    inst = tmp_path / "in" / "i.json"
+    inst.parent.mkdir()
+    inst.write_text(json.dumps(src))
+    out = tmp_path / "a" / "b" / "out"
+    out.parent.mkdir(parents=True)
+    (out / "figures").mkdir(parents=True)
+    victim = tmp_path / "victim.png"
+    victim.write_bytes(b"keep")
+    before = {p for p in tmp_path.rglob("*") if out not in p.parents and p != out}
+    args = ["--instances", str(inst), "--methods", "greedy", "--modes", "strict", "--out", str(out), "--quiet"]
+    assert compare.main(args) == 0
+    after = {p for p in tmp_path.rglob("*") if out not in p.parents and p != out}
+    assert after == before and victim.read_bytes() == b"keep"
+    assert not Path("/tmp/abs/escaped.png").exists()
+    (fig,) = (out / "figures").iterdir()
+    (plan,) = (out / "plans").iterdir()
+    assert fig.parent == out / "figures" and plan.parent == out / "plans" and len(plan.name) < 255
+    assert json.loads(plan.read_text())["instance"]["name"] == name  # the name itself is kept
