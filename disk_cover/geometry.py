@@ -1,10 +1,25 @@
-"""The toolkit's one geometry kernel: distances to segments and polylines, path lengths and
-the nearest-neighbour order.
+"""The toolkit's one geometry kernel: distances to segments and polylines, the nearest
+point of a segment or a disk, where a polyline meets disks, path lengths and the
+nearest-neighbour order.
+
+Every part of the toolkit imports its segment, polyline and disk geometry from here (the
+cover heuristics, the refinement, the CETSP search, the branch-and-bound, the hover stops,
+the energy front). Only the independent checkers keep their own arithmetic, on purpose, so
+that a bug here cannot hide in the check: :mod:`disk_cover.verify`,
+:mod:`disk_cover.verify_trajectory` and the bound checkers of :mod:`disk_cover.path`
+(``length_bounds._serves_all``, :mod:`disk_cover.path.length_check`). ``tests/test_kernel.py``
+fails when another module computes a point-to-segment distance.
 
 Conventions: points are (n, 2) float arrays in metres (a single point may be given as (2,));
 an *order* is an int array of indices into the stops, the visiting order after the origin;
 a distance *matrix* has node 0 as the start (the origin) and nodes 1..N-1 the stops, so
-that order index k names node k + 1.
+that order index k names node k + 1; a *polyline* is a (k, 2) array of its vertices.
+"Row-wise" functions take arrays of equal length and pair row k with row k.
+
+The nearest point of segment AB to P is A + t (B - A) with
+    t = clip(<P - A, B - A> / ||B - A||^2, 0, 1)   (t = 0 when A = B),
+and the one formula below (:func:`_parameter`) gives t to every function here, so the
+matrix and the row-wise distances agree to the last bit.
 
 Everything here is vectorised with numpy. ``shapely`` (GEOS) was considered for the
 point-to-segment distances and not used: every caller needs the (points x segments) matrix
@@ -25,6 +40,15 @@ from disk_cover.verify import as_stops
 
 __all__ = [
     "segment_distances",
+    "closest_points",
+    "pair_distances",
+    "project_disks",
+    "polyline",
+    "polyline_length",
+    "route_length",
+    "leg_intervals",
+    "point_at",
+    "turning_points",
     "polyline_distance",
     "path_length",
     "nearest_segments",
@@ -35,6 +59,13 @@ __all__ = [
 
 _CHUNK = 2_000_000
 """Most (point, segment) pairs held in memory at once by :func:`nearest_segments`."""
+
+
+def _parameter(dot: NDArray[np.float64], ab2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """t = clip(dot / ab2, 0, 1), and 0 where ab2 = 0 (a segment of zero length)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = dot / ab2
+    return np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
 
 
 def segment_distances(
@@ -49,12 +80,100 @@ def segment_distances(
     ab = b - a  # (s, 2)
     ab2 = np.einsum("ij,ij->i", ab, ab)  # (s,)
     ap = points[:, None, :] - a[None, :, :]  # (p, s, 2)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.einsum("psk,sk->ps", ap, ab) / ab2
-    t = np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
+    t = _parameter(np.einsum("psk,sk->ps", ap, ab), ab2)
     q = a[None, :, :] + t[:, :, None] * ab[None, :, :]
     d = np.linalg.norm(points[:, None, :] - q, axis=2)
     return d, t
+
+
+def closest_points(
+    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Row-wise: the point q[k] of segment a[k]b[k] nearest points[k], and its parameter
+    t[k] in [0, 1] (all (k, 2); t (k,)); the arithmetic of :func:`segment_distances`."""
+    ab = b - a
+    t = _parameter(np.einsum("ij,ij->i", points - a, ab), np.einsum("ij,ij->i", ab, ab))
+    return a + t[:, None] * ab, t
+
+
+def pair_distances(
+    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Row-wise: the distance of points[k] to the segment a[k]b[k] ((k,); the value
+    :func:`segment_distances` gives for that pair)."""
+    q, _ = closest_points(points, a, b)
+    return np.asarray(np.linalg.norm(points - q, axis=1))
+
+
+def project_disks(
+    points: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Row-wise: the point of disk (centres[k], radii[k]) nearest points[k] (itself when
+    inside; the radial projection onto the circle otherwise)."""
+    d = points - centres
+    n = np.linalg.norm(d, axis=1)
+    scale = np.where(n > radii, radii / np.where(n > 0, n, 1.0), 1.0)
+    return centres + d * scale[:, None]
+
+
+def polyline(origin: NDArray[np.float64], points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """The vertices origin -> points (-> origin when ``closed``): (m + 1 [+ 1], 2)."""
+    o = origin.reshape(1, 2)
+    return np.vstack([o, points, o] if closed else [o, points])
+
+
+def polyline_length(vertices: NDArray[np.float64]) -> float:
+    """The length of the polyline through ``vertices`` (0 for fewer than two)."""
+    if vertices.shape[0] < 2:
+        return 0.0
+    return float(np.linalg.norm(np.diff(vertices, axis=0), axis=1).sum())
+
+
+def route_length(origin: NDArray[np.float64], points: NDArray[np.float64], closed: bool) -> float:
+    """The length of origin -> points (-> origin when ``closed``); trusted arrays (the
+    checked public form is :func:`path_length`)."""
+    return polyline_length(polyline(origin, points, closed))
+
+
+def leg_intervals(
+    centres: NDArray[np.float64], radii: NDArray[np.float64], vertices: NDArray[np.float64],
+    *, block: int = 2048,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """(lo, hi, disk): the arc-length intervals [lo, hi] where the polyline ``vertices``
+    lies in each disk (centres (n, 2), radii (n,)), one per (disk, leg) that meet.
+
+    With s the arc length, leg j from a_j with unit direction e_j and length L_j is inside
+    disk n for u in [0, L_j] with ||a_j + u e_j - w_n|| <= r_n, i.e.
+        u = <e_j, w_n - a_j> +- sqrt(<e_j, w_n - a_j>^2 - ||w_n - a_j||^2 + r_n^2),
+    clipped to the leg. Disks are taken ``block`` at a time (memory O(block x legs))."""
+    a, b = vertices[:-1], vertices[1:]
+    lens = np.linalg.norm(b - a, axis=1)
+    e = (b - a) / np.where(lens > 0, lens, 1.0)[:, None]
+    start = np.concatenate([[0.0], np.cumsum(lens)[:-1]])
+    lo_all, hi_all, d_all = [], [], []
+    for s in range(0, centres.shape[0], block):
+        w = centres[s : s + block]
+        r = radii[s : s + block, None]
+        rel = w[:, None, :] - a[None, :, :]
+        proj = np.einsum("klj,lj->kl", rel, e)
+        disc = proj**2 - np.einsum("klj,klj->kl", rel, rel) + r**2
+        root = np.sqrt(np.maximum(disc, 0.0))
+        lo = np.maximum(proj - root, 0.0)
+        hi = np.minimum(proj + root, lens[None, :])
+        k, j = np.nonzero((disc >= 0) & (lo <= hi))
+        lo_all.append(start[j] + lo[k, j])
+        hi_all.append(start[j] + hi[k, j])
+        d_all.append((s + k).astype(np.int64))
+    return np.concatenate(lo_all), np.concatenate(hi_all), np.concatenate(d_all)
+
+
+def point_at(vertices: NDArray[np.float64], s: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The points at arc lengths ``s`` ((k,), clipped to the polyline) along ``vertices``."""
+    lens = np.linalg.norm(np.diff(vertices, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(lens)])
+    j = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, lens.size - 1)
+    u = np.where(lens[j] > 0, (s - cum[j]) / np.where(lens[j] > 0, lens[j], 1.0), 0.0)
+    return vertices[j] + np.clip(u, 0.0, 1.0)[:, None] * (vertices[j + 1] - vertices[j])
 
 
 def nearest_segments(
@@ -71,6 +190,30 @@ def nearest_segments(
         seg[i : i + step] = np.argmin(d, axis=1)
         dist[i : i + step] = d[np.arange(d.shape[0]), seg[i : i + step]]
     return dist, seg
+
+
+def turning_points(
+    origin: NDArray[np.float64], pts: NDArray[np.float64], closed: bool
+) -> NDArray[np.float64]:
+    """``pts`` without the points that lie on the segment from the last kept vertex to the
+    next point (so the polyline origin -> pts (-> origin), as a set of points, is unchanged:
+    its turning points). Walked in order: two coincident points must not both be dropped
+    as lying "between" each other. A Python loop over the points (hundreds), not users."""
+    m = pts.shape[0]
+    if m == 0:
+        return pts
+    scale = 1e-12 * max(1.0, float(np.abs(pts).max()), float(np.abs(origin).max()))
+    ends = np.vstack([pts[1:], origin[None, :]]) if closed else pts[1:]
+    keep = np.ones(m, dtype=bool)
+    last = origin
+    for k in range(ends.shape[0]):
+        p, b = pts[k], ends[k]
+        detour = np.linalg.norm(p - last) + np.linalg.norm(b - p) - np.linalg.norm(b - last)
+        if detour <= scale:
+            keep[k] = False
+        else:
+            last = p
+    return pts[keep]
 
 
 def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) -> NDArray[np.float64]:

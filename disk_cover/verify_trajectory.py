@@ -1,7 +1,12 @@
 """An independent check of a trajectory: from coordinates and nothing else.
 
 Every trajectory that :func:`disk_cover.shortest_trajectory` returns goes through
-:func:`check_trajectory`; it shares no code with the solver.
+:func:`check_trajectory`; it shares no code with the solver. Its point-to-segment distances
+(:func:`_leg_distance`) are its own on purpose, not the geometry kernel's
+(:mod:`disk_cover.geometry`), so that a bug there cannot hide here.
+
+How points serve users is the service model's (:mod:`disk_cover.service`, by name): its
+``served`` is the check of the built-in models below, and the D2D rule is applied here.
 
 The trajectory is the polyline o -> q_1 -> ... -> q_m (-> o when closed).
 
@@ -15,6 +20,7 @@ fly-by  user n is served when some leg [a, b] passes within r_n of w_n:
         d_s <= r_n + tol - eps is served and one with d_s - h/2 > r_n + tol + eps is not
         (eps covers rounding); only the users between get the formula above.
 hover   user n is served when some stop q_m is within r_n: :func:`disk_cover.verify`.
+(another registered model: its own ``served``.)
 
 In d2d mode a user is also served when its D2D partner is (the paper's strategy 1).
 """
@@ -29,11 +35,11 @@ from scipy.spatial import cKDTree
 
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance
-from disk_cover.verify import DEFAULT_TOL, as_stops, verify
+from disk_cover.service import service_model
+from disk_cover.verify import DEFAULT_TOL, as_stops
 
-__all__ = ["TrajectoryCheck", "check_trajectory", "SERVICES"]
+__all__ = ["TrajectoryCheck", "check_trajectory", "served_by_legs"]
 
-SERVICES = ("hover", "flyby")
 _BLOCK = 4096
 SAMPLED_ABOVE = 1 << 22
 """Users x legs above which the sampled filter decides most users (module doc)."""
@@ -84,10 +90,13 @@ def _leg_distance(
     return out
 
 
-def _served_by_legs(
+def served_by_legs(
     users: NDArray[np.float64], reach: NDArray[np.float64], verts: NDArray[np.float64]
 ) -> NDArray[np.bool_]:
-    """(n,) whether each user is within ``reach`` (r_n + tol) of the polyline ``verts``."""
+    """(n,) whether each user is within ``reach`` (r_n + tol) of the polyline ``verts``
+    (one vertex: of that point). The fly-by model's check."""
+    if verts.shape[0] < 2:
+        return np.asarray(np.sqrt(((users - verts[:1]) ** 2).sum(axis=1)) <= reach)
     a, b = verts[:-1], verts[1:]
     if users.shape[0] * a.shape[0] <= SAMPLED_ABOVE:
         return _leg_distance(users, a, b) <= reach
@@ -115,26 +124,18 @@ def check_trajectory(
     tol: float = DEFAULT_TOL,
 ) -> TrajectoryCheck:
     """Which users the trajectory origin -> points (-> origin) serves."""
-    if service not in SERVICES:
-        raise ParameterError("service", service, f"must be one of {SERVICES}")
+    model = service_model(service)
     if not (isinstance(tol, (int, float)) and np.isfinite(tol) and tol >= 0):
         raise ParameterError("tol", tol, "must be a finite number >= 0")
     pts = as_stops(points, "points")
     o = np.asarray(instance.origin, dtype=np.float64)[None, :]
     verts = np.vstack([o, pts, o] if closed else [o, pts])
     length = float(np.sqrt((np.diff(verts, axis=0) ** 2).sum(axis=1)).sum())
-    if service == "hover":
-        served = verify(instance, pts, d2d=d2d, tol=tol).served.copy()
-    else:
-        reach = instance.radii + tol
-        if verts.shape[0] < 2:
-            served = np.sqrt(((instance.users - o) ** 2).sum(axis=1)) <= reach
-        else:
-            served = _served_by_legs(instance.users, reach, verts)
-        if d2d and instance.pairs.shape[0]:
-            partner = instance.partner
-            has = partner >= 0
-            served[has] |= served[partner[has]]
+    served = np.array(model.served(instance, pts, verts, float(tol)), dtype=bool)
+    if d2d and instance.pairs.shape[0]:
+        partner = instance.partner
+        has = partner >= 0
+        served[has] |= served[partner[has]]
     unserved = np.nonzero(~served)[0].astype(np.int64)
     served.setflags(write=False)
     unserved.setflags(write=False)

@@ -1,15 +1,20 @@
 """The set cover in HiGHS: the one model builder (MILP and LP relaxation), the LP primal and
 LP diving.
 
-The model, over a 0/1 coverage matrix A (rows x candidate columns):
+The model, over a 0/1 coverage matrix A (rows x candidate columns) and column costs w
+(1 by default: the number of stops):
 
-    minimise    sum_c x_c
+    minimise    sum_c w_c x_c
     subject to  sum_c A[u, c] x_c >= 1       for every row u
-                sum_c x_c >= at_least        (only when at_least > 1: a bound known outside)
+                at_least <= sum_c x_c <= at_most
+                                             (only when at_least > 1 or at_most is given)
                 0 <= x_c <= upper,  x_c integer when ``integer``
 
-:func:`set_cover_highs` builds it for :mod:`disk_cover.cover.backends` (the MILP) and for
-:func:`disk_cover.cover.bounds.cover_lp` (the LP whose dual is a bound).
+:func:`set_cover_highs` builds it for :mod:`disk_cover.cover.backends` (the MILP), for
+:func:`disk_cover.cover.bounds.cover_lp` (the LP whose dual is a bound) and for the
+path-aware covers of :mod:`disk_cover.energy.front` (w the candidates' distances to a
+reference path, exactly k stops: at_least = at_most = k). No other module builds a
+set-cover model for HiGHS.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from disk_cover.highs import new_highs, read
 from disk_cover.status import Status
@@ -33,31 +38,35 @@ def set_cover_highs(
     upper: float,
     integer: bool = False,
     at_least: int = 0,
+    at_most: int | None = None,
+    cost: ArrayLike | None = None,
     time_limit: float | None = None,
     threads: int | None = None,
     **options: Any,
 ) -> Any:
     """A quiet ``highspy.Highs`` holding the model of the module docstring, ready to run
-    (``options`` are further HiGHS options)."""
+    (``options`` are further HiGHS options). ``cost``: (c,) column costs (default 1)."""
     import highspy
 
     m, c = cover.shape
     a = cover.tocsc()
     rhs = np.ones(m)
-    if at_least > 1:
+    rhs_up = np.full(m, np.inf)
+    if at_least > 1 or at_most is not None:
         a = sp.vstack([a, sp.csc_matrix(np.ones((1, c), dtype=bool))]).tocsc()
         rhs = np.r_[rhs, float(at_least)]
+        rhs_up = np.r_[rhs_up, np.inf if at_most is None else float(at_most)]
         m += 1
     a.sort_indices()
     h = new_highs(time_limit=time_limit, threads=threads, **options)
     model = highspy.HighsLp()
     model.num_col_ = c
     model.num_row_ = m
-    model.col_cost_ = np.ones(c)
+    model.col_cost_ = np.ones(c) if cost is None else np.asarray(cost, dtype=np.float64)
     model.col_lower_ = np.zeros(c)
     model.col_upper_ = np.full(c, upper)
     model.row_lower_ = rhs
-    model.row_upper_ = np.full(m, highspy.kHighsInf)
+    model.row_upper_ = np.where(np.isinf(rhs_up), highspy.kHighsInf, rhs_up)
     model.a_matrix_.format_ = highspy.MatrixFormat.kColwise
     model.a_matrix_.start_ = a.indptr.astype(np.int32)
     model.a_matrix_.index_ = a.indices.astype(np.int32)

@@ -52,12 +52,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from disk_cover.cover.candidates import exact_candidates
 from disk_cover.cover.coverage import coverage_matrix
+from disk_cover.cover.lp import set_cover_highs
 from disk_cover.cover.milp import solve_milp
 from disk_cover.cover.units import unit_matrix, units
 from disk_cover.energy.mission import DEFAULT_HOVER, Hover, Mission, as_visiting_order, mission
 from disk_cover.energy.power import RotaryWing
 from disk_cover.errors import InternalError, ParameterError
-from disk_cover.highs import new_highs, read
+from disk_cover.geometry import polyline_distance
+from disk_cover.highs import read
 from disk_cover.instance.model import Instance
 from disk_cover.path.plan import path_length, plan_path
 from disk_cover.refine.socp import refine_path
@@ -159,45 +161,20 @@ class Front:
 
 
 # --------------------------------------------------------------------------- pieces
-def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Distance from each point to the polyline through ``path`` (k + 1 vertices)."""
-    if path.shape[0] == 1:
-        return np.asarray(np.linalg.norm(points - path[0], axis=1))
-    best = np.full(points.shape[0], np.inf)
-    for a, b in zip(path[:-1], path[1:], strict=True):  # a loop over segments, not users
-        ab = b - a
-        t = np.clip(((points - a) @ ab) / max(float(ab @ ab), 1e-300), 0.0, 1.0)
-        best = np.minimum(best, np.linalg.norm(points - a - t[:, None] * ab, axis=1))
-    return best
-
-
 def _path_aware_cover(
     points: NDArray[np.float64], rows: sp.csr_matrix, reference: NDArray[np.float64], k: int,
     time_limit: float,
 ) -> NDArray[np.float64] | None:
-    """The MILP of the module docstring (step 3): k candidates covering every row, nearest
-    to the reference polyline. None when HiGHS finds no cover in time (or k is too many)."""
-    import highspy
-
-    n_rows, c = rows.shape
+    """The MILP of the module docstring (step 3), built by the toolkit's one set-cover model
+    (:func:`disk_cover.cover.lp.set_cover_highs`, costs and exactly k columns): k candidates
+    covering every row, nearest to the reference polyline. None when HiGHS finds no cover in
+    time (or k is too many)."""
+    c = rows.shape[1]
     if k > c:
         return None
-    weight = polyline_distance(points, reference)
-    lp = highspy.HighsLp()
-    lp.num_col_, lp.num_row_ = c, n_rows + 1
-    lp.col_cost_ = weight + 1e-6  # a hair per SP: ties go to covers nearer the path
-    lp.col_lower_, lp.col_upper_ = np.zeros(c), np.ones(c)
-    lp.row_lower_ = np.concatenate([np.ones(n_rows), [float(k)]])
-    lp.row_upper_ = np.concatenate([np.full(n_rows, highspy.kHighsInf), [float(k)]])
-    a = sp.vstack([rows.astype(np.float64), sp.csr_matrix(np.ones((1, c)))]).tocsc()
-    a.sort_indices()
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_ = a.indptr.astype(np.int32)
-    lp.a_matrix_.index_ = a.indices.astype(np.int32)
-    lp.a_matrix_.value_ = a.data.astype(np.float64)
-    lp.integrality_ = [highspy.HighsVarType.kInteger] * c
-    h = new_highs(time_limit=time_limit, mip_rel_gap=1e-4)
-    h.passModel(lp)
+    weight = polyline_distance(points, reference) + 1e-6  # a hair per SP: ties go nearer the path
+    h = set_cover_highs(rows.tocsc(), upper=1.0, integer=True, at_least=k, at_most=k,
+                        cost=weight, time_limit=time_limit, mip_rel_gap=1e-4)  # fmt: skip
     h.run()
     answer = read(h, integer=True)
     if answer.x is None:

@@ -38,27 +38,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from disk_cover.geometry import polyline_distance
 from disk_cover.path.fixed_order import solve_fixed_order
 from disk_cover.path.targets import Targets
 
-__all__ = ["Leaf", "SearchOutcome", "branch_and_bound", "polyline_distance"]
+__all__ = ["Leaf", "SearchOutcome", "branch_and_bound"]
 
 #: Relative slack of pruning: a leaf's bound is within this of the incumbent.
 PRUNE_RTOL = 1e-7
-
-
-def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Distance from each point to the polyline ``path`` (one vertex: to that vertex)."""
-    px, py = points[:, 0:1], points[:, 1:2]
-    if path.shape[0] == 1:
-        return np.hypot(px[:, 0] - path[0, 0], py[:, 0] - path[0, 1])
-    ax, ay = path[:-1, 0], path[:-1, 1]
-    bx, by = path[1:, 0] - ax, path[1:, 1] - ay
-    den = np.maximum(bx * bx + by * by, 1e-300)
-    dx, dy = px - ax, py - ay
-    t = np.clip((dx * bx + dy * by) / den, 0.0, 1.0)
-    ex, ey = dx - t * bx, dy - t * by
-    return np.sqrt((ex * ex + ey * ey).min(axis=1))
 
 
 @dataclass(frozen=True)

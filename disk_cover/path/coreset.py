@@ -21,7 +21,8 @@ of memory). It searches over a *coreset* S of representative users instead, the 
    (``MAX_CLIMBS`` at most) and 3-4 again while they shorten it. For hover, the stops that
    :func:`disk_cover.path.hover.hover_stops` places along the route for S are checked
    (``check_trajectory`` hover, i.e. :func:`disk_cover.verify`); users they miss (the route
-   passes within reach, no stop does) join S, thinned, and the stops are placed again.
+   passes within reach, no stop does) join S, thinned, and the stops are placed again (any
+   service model whose ``route_serves`` is False: its ``place``, checked in that model).
 
 Termination. S's groups are served by the route (the search serves every group it is given),
 so every growth adds a user not in S: at most n growths. After ``MAX_GROWTHS`` growths, or
@@ -52,13 +53,12 @@ from numpy.typing import NDArray
 
 from disk_cover.cover.candidates import thin_by_cells
 from disk_cover.errors import InternalError
+from disk_cover.geometry import polyline, polyline_distance, route_length
 from disk_cover.instance.model import Instance
-from disk_cover.path.bnb import polyline_distance
-from disk_cover.path.cetsp.geometry import polyline, route_length
 from disk_cover.path.cetsp.search import Route, search_route
-from disk_cover.path.hover import hover_stops
 from disk_cover.path.targets import Targets
 from disk_cover.path.warm import Descent, spurs
+from disk_cover.service import Flyby, ServiceModel, service_model
 from disk_cover.verify_trajectory import check_trajectory
 
 __all__ = ["CORESET_ABOVE", "CORESET_CELL", "GrownRoute", "grow_route"]
@@ -138,6 +138,10 @@ class _Coreset:
 
 def _remap(seq: IntArray, mapping: IntArray) -> IntArray:
     return np.where(seq >= 0, mapping[np.maximum(seq, 0)], -1).astype(np.int64)
+
+
+_ROUTE = Flyby().name
+"""The route itself is checked as a fly-by polyline (whatever the service model)."""
 
 
 def _missed(instance: Instance, pts: FloatArray, service: str, d2d: bool, closed: bool) -> IntArray:
@@ -231,18 +235,19 @@ class _Growth:
     def serve_all(self) -> None:
         """Grow until the route serves every user; climb; again while the climb shortens."""
         while True:
-            missed = _missed(self.instance, self.pts, "flyby", self.d2d, self.closed)
+            missed = _missed(self.instance, self.pts, _ROUTE, self.d2d, self.closed)
             if missed.size:
                 self.grow(missed)
             elif not self.climb():
                 return
 
-    def place_stops(self) -> None:
-        """Hover: grow S (thinned) until the stops placed for it serve every user."""
+    def place_points(self, model: ServiceModel) -> None:
+        """Grow S (thinned) until the points ``model`` places for it serve every user (a
+        model whose points need this check: hover)."""
         while True:
             verts = polyline(self.core.targets.origin, self.pts, self.closed)
-            stops = hover_stops(self.core.targets, verts)
-            missed = _missed(self.instance, stops, "hover", self.d2d, self.closed)
+            points = model.place(self.core.targets, verts, self.closed)
+            missed = _missed(self.instance, points, model.name, self.d2d, self.closed)
             if missed.size == 0:
                 return
             self.seq = _remap(self.seq, self.core.grow(missed, thin=True))
@@ -258,7 +263,7 @@ def _search_deadline(
     if np.isinf(deadline):
         return deadline
     t0 = time.monotonic()
-    _missed(instance, core.xy[core.users[:20]], "flyby", d2d, closed)
+    _missed(instance, core.xy[core.users[:20]], _ROUTE, d2d, closed)
     now = time.monotonic()
     left = max(deadline - now, 0.0)
     reserve = RESERVE_CHECKS * (now - t0) + RESERVE_SHARE * left
@@ -286,8 +291,9 @@ def grow_route(
     start = search_route(core.targets, closed=closed, seed=seed, kicks=kicks, deadline=first)
     g = _Growth(instance, core, start, service, d2d, closed, seed, deadline)
     g.serve_all()
-    if service == "hover":
-        g.place_stops()
+    model = service_model(service)
+    if not model.route_serves:
+        g.place_points(model)
     g.counts["coreset_users"] = int(core.users.size)
     t = core.targets
     route = Route(g.seq, g.pts, route_length(t.origin, g.pts, closed), g.counts)

@@ -24,8 +24,15 @@ min_{q in D(c, r)} a . q = a . c - r ||a||. The leg directions of the optimal tr
 (or Clarabel's cone duals, where a leg has length 0) give g(u) = the optimum up to the
 solver's tolerance; g(u) is what the branch-and-bound uses and what its checker re-evaluates.
 
-The CETSP search has its own fixed-order solve (:mod:`disk_cover.path.cetsp.socp`, default
-tolerances, no dual bound): this one in its place changed the search's lengths (see there).
+This is the toolkit's one fixed-order SOCP builder: the branch-and-bound (:mod:`.bnb`, with
+the bound, tolerances :data:`BOUND_TOL`) and the CETSP search's descent step
+(:meth:`disk_cover.path.cetsp.steps.Steps.descend`, ``tol=None``: Clarabel's default
+tolerances, ``bound=False``, and the input points kept when the answer is not shorter) both
+call :func:`solve_fixed_order`. The two differ only in the tolerance. With 1e-10 the
+search's lengths changed (kroD100rdmRad, ``bench.cetsp --time-limit 20``: 141.852 instead of
+142.007, 6.3 s instead of 5.7 s, measured when the search had its own builder), so it keeps
+Clarabel's defaults, which its table was measured with. ``tests/test_kernel.py`` fails when another module builds an SOCP
+on Clarabel.
 """
 
 from __future__ import annotations
@@ -38,9 +45,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
 
-__all__ = ["FixedOrder", "solve_fixed_order", "dual_value", "point_sequence"]
+from disk_cover.geometry import project_disks
 
-_SETTINGS: clarabel.DefaultSettings | None = None
+__all__ = ["BOUND_TOL", "FixedOrder", "solve_fixed_order", "dual_value", "point_sequence"]
+
+BOUND_TOL = 1e-10
+"""Clarabel's gap and feasibility tolerances for the bound (the default of ``tol``)."""
 
 
 @functools.lru_cache(maxsize=256)
@@ -49,17 +59,17 @@ def _zeros(n: int) -> sparse.csc_matrix:
     return sparse.csc_matrix((n, n))
 
 
-def _settings() -> clarabel.DefaultSettings:
-    global _SETTINGS
-    if _SETTINGS is None:
-        s = clarabel.DefaultSettings()
-        s.verbose = False
-        s.tol_gap_abs = 1e-10
-        s.tol_gap_rel = 1e-10
-        s.tol_feas = 1e-10
+@functools.lru_cache(maxsize=8)
+def _settings(tol: float | None) -> clarabel.DefaultSettings:
+    """Quiet settings; gap and feasibility tolerances ``tol`` (None: Clarabel's defaults)."""
+    s = clarabel.DefaultSettings()
+    s.verbose = False
+    if tol is not None:
+        s.tol_gap_abs = tol
+        s.tol_gap_rel = tol
+        s.tol_feas = tol
         s.max_iter = 200
-        _SETTINGS = s
-    return _SETTINGS
+    return s
 
 
 @dataclass(frozen=True)
@@ -68,14 +78,17 @@ class FixedOrder:
 
     points: (k, 2) the visit points q_1..q_k, each inside its disk (projected after the solve).
     length: the trajectory's length through ``points`` (an upper bound of the optimum).
-    lower: g(u) for ``duals``, a proven lower bound of every trajectory in this order.
+    lower: g(u) for ``duals``, a proven lower bound of every trajectory in this order
+        (0, the trivial bound, when solved without the bound).
     duals: (m, 2) the unit-ball vectors u_1..u_m of the bound.
+    solved: False when Clarabel returned no finite point (``points`` are then the centres).
     """
 
     points: NDArray[np.float64]
     length: float
     lower: float
     duals: NDArray[np.float64]
+    solved: bool = True
 
 
 def point_sequence(
@@ -94,13 +107,6 @@ def dual_value(c: NDArray[np.float64], r: NDArray[np.float64], u: NDArray[np.flo
     z = np.zeros((1, 2))
     a = np.vstack([z, u]) - np.vstack([u, z])
     return float((a * c).sum() - (r * np.linalg.norm(a, axis=1)).sum())
-
-
-def _project(c: NDArray[np.float64], r: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
-    d = q - c
-    n = np.linalg.norm(d, axis=1)
-    scale = np.where(n > r, r / np.maximum(n, 1e-300), 1.0)
-    return c + d * scale[:, None]
 
 
 def _unit(v: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -154,37 +160,50 @@ def _build(c: NDArray[np.float64], r: NDArray[np.float64]) -> tuple[
 
 def solve_fixed_order(
     origin: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64],
-    *, closed: bool,
+    *, closed: bool, tol: float | None = BOUND_TOL, bound: bool = True,
 ) -> FixedOrder:
-    """The fixed-order SOCP for the disks (centres, radii) in this order (see module doc)."""
+    """The fixed-order SOCP for the disks (centres, radii) in this order (see module doc).
+
+    ``tol``: Clarabel's gap and feasibility tolerances (None: its defaults). ``bound``:
+    compute the dual bound g(u) (else ``lower`` is 0 and ``duals`` are 0)."""
     c, r = point_sequence(origin, centres, radii, closed)
     m = c.shape[0] - 1
     k = centres.shape[0]
     if m == 0 or not (r > 0).any():
-        q_all = c
-        u = _unit(np.diff(q_all, axis=0))
-        length = float(np.linalg.norm(np.diff(q_all, axis=0), axis=1).sum())
+        u = _unit(np.diff(c, axis=0))
+        length = float(np.linalg.norm(np.diff(c, axis=0), axis=1).sum())
         return FixedOrder(c[1 : 1 + k].copy(), length, dual_value(c, r, u), u)
     a, b, qv, var, m = _build(c, r)
     cones = [clarabel.SecondOrderConeT(3)] * (m + var.size)
-    sol = clarabel.DefaultSolver(_zeros(qv.size), qv, a, b, cones, _settings()).solve()
+    sol = clarabel.DefaultSolver(_zeros(qv.size), qv, a, b, cones, _settings(tol)).solve()
     x = np.asarray(sol.x)
     q_all = c.copy()
-    if x.size == qv.size and np.isfinite(x).all():
+    solved = bool(x.size == qv.size and np.isfinite(x).all())
+    if solved:
         q_all[var] = x[m:].reshape(-1, 2)
-    q_all = _project(c, r, q_all)
+    q_all = project_disks(q_all, c, r)
     legs = np.diff(q_all, axis=0)
     length = float(np.linalg.norm(legs, axis=1).sum())
-    # Candidate duals: the leg directions; Clarabel's cone duals (either sign convention).
+    if not bound:
+        return FixedOrder(q_all[1 : 1 + k].copy(), length, 0.0, np.zeros_like(legs), solved)
+    lower, u = _dual_bound(c, r, legs, length, np.asarray(sol.z), m + var.size)
+    return FixedOrder(q_all[1 : 1 + k].copy(), length, lower, u, solved)
+
+
+def _dual_bound(
+    c: NDArray[np.float64], r: NDArray[np.float64], legs: NDArray[np.float64], length: float,
+    z: NDArray[np.float64], n_cones: int,
+) -> tuple[float, NDArray[np.float64]]:
+    """The best g(u) (at most ``length``) of the candidate duals: the leg directions, and
+    Clarabel's cone duals ``z`` (either sign convention), alone or where a leg has length 0."""
+    m = legs.shape[0]
     cands = [_unit(legs)]
     first = dual_value(c, r, cands[0])
-    z = np.asarray(sol.z)
     if first >= length - 1e-9 * max(1.0, length):
-        return FixedOrder(q_all[1 : 1 + k].copy(), length, min(first, length), cands[0])
-    if z.size == 3 * (m + var.size) and np.isfinite(z).all():
+        return min(first, length), cands[0]
+    if z.size == 3 * n_cones and np.isfinite(z).all():
         zv = z[: 3 * m].reshape(m, 3)[:, 1:]
         cands += [_clip(zv), _clip(-zv)]
-        # Leg directions where a leg is long, the solver's dual where it has length 0.
         short = np.linalg.norm(legs, axis=1) <= 1e-9 * max(1.0, length)
         for zz in (zv, -zv):
             mix = _unit(legs)
@@ -192,4 +211,4 @@ def solve_fixed_order(
             cands.append(_clip(mix))
     vals = [dual_value(c, r, u) for u in cands]
     best = int(np.argmax(vals))
-    return FixedOrder(q_all[1 : 1 + k].copy(), length, min(vals[best], length), cands[best])
+    return min(vals[best], length), cands[best]

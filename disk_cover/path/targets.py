@@ -10,12 +10,19 @@ search (:mod:`disk_cover.path.cetsp`), the hover stops and the proven bounds
 Essential groups. A group g is left out of a search when every trajectory that serves some
 other group h also serves g, so that serving the rest serves g too:
 
-- a disk of g contains the origin (every trajectory starts there), or
-- h <= g: every disk of h lies inside some disk of g (||c_i - c_j|| + r_j <= r_i), so a
-  trajectory meeting a disk of h meets a disk of g. The relation is a preorder; of each
+- a disk of g contains the origin (every trajectory starts there; ``at_origin``), or
+- h <= g: every disk of h lies inside some disk of g (||c_i - c_j|| + r_j <= r_i + slack),
+  so a trajectory meeting a disk of h meets a disk of g. The relation is a preorder; of each
   class of mutually dominating groups the lowest index is kept, and a group is dropped when
   a group strictly below it, or an equivalent one of lower index, exists. By transitivity a
-  chain of witnesses ends at a kept group, which serves the dropped one.
+  chain of witnesses ends at a kept group, which serves the dropped one (Mennell 2009; Lei &
+  Hao 2024 remove such "dominated targets" before the search).
+
+:func:`dominated_groups` is the toolkit's one domination reduction. Its two callers differ
+only in its parameters: the proven bounds (:func:`essential_groups`: slack 0, so a dropped
+group is served exactly, and the origin rule) and the CETSP search
+(:func:`disk_cover.path.cetsp.essential.essential_disks`: slack ``1e-9`` m, which the search
+was tuned with, no origin rule: a kept disk only costs the search time).
 """
 
 from __future__ import annotations
@@ -23,13 +30,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance
 
-__all__ = ["Targets", "as_targets", "essential_groups", "targets_of", "trajectory_groups"]
+__all__ = [
+    "Targets", "as_targets", "dominated_groups", "essential_groups", "targets_of",
+    "trajectory_groups",
+]  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,27 +118,39 @@ def targets_of(instance: Instance, d2d: bool) -> Targets:
     )
 
 
+def dominated_groups(t: Targets, *, slack: float = 0.0, at_origin: bool = True) -> NDArray[np.bool_]:
+    """(G,) mask of the groups a search may leave out (the module doc): containment with
+    ``slack`` metres, and (``at_origin``) the groups with a disk containing the origin.
+
+    Containment needs ||c_i - c_j|| <= r_max + slack, so a KD-tree gives the candidate pairs;
+    two sparse products count, for each (h, g), the disks of h inside some disk of g."""
+    k, n_groups = t.centres.shape[0], t.n_groups
+    drop = np.zeros(n_groups, dtype=bool)
+    if at_origin:
+        drop[t.group[np.linalg.norm(t.centres - t.origin, axis=1) <= t.radii]] = True
+    pairs = cKDTree(t.centres).query_pairs(float(t.radii.max()) + slack, output_type="ndarray")
+    if pairs.shape[0] == 0:
+        return drop
+    i, j = np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]])
+    d = np.linalg.norm(t.centres[i] - t.centres[j], axis=1)
+    inside = d + t.radii[j] <= t.radii[i] + slack  # disk j inside disk i
+    i, j = i[inside], j[inside]
+    member = sp.csr_matrix((np.ones(k), (np.arange(k), t.group)), shape=(k, n_groups))
+    contain = sp.csr_matrix((np.ones(i.size), (j, i)), shape=(k, k))
+    in_group = (contain @ member) > 0  # disk j inside some disk of group g
+    counts = (member.T @ in_group.astype(np.float64)).tocoo()  # [h, g]
+    size = np.bincount(t.group, minlength=n_groups)
+    h, g, v = counts.row, counts.col, counts.data
+    dom = (v >= size[h]) & (h != g)  # h <= g
+    h, g = h[dom], g[dom]
+    mutual = set(zip(g.tolist(), h.tolist(), strict=True))
+    for a, b in zip(h.tolist(), g.tolist(), strict=True):
+        if not ((a, b) in mutual and a > b):  # b dropped: a strictly below, or equal and lower
+            drop[b] = True
+    return drop
+
+
 def essential_groups(t: Targets) -> NDArray[np.int64]:
-    """Compact ids of the groups a search must serve (see the module doc)."""
-    at_origin = np.linalg.norm(t.centres - t.origin, axis=1) <= t.radii
-    served = np.zeros(t.n_groups, dtype=bool)
-    served[t.group[at_origin]] = True
-    # Containment pairs (i contains j): ||c_i - c_j|| + r_j <= r_i (so within max r).
-    pairs = cKDTree(t.centres).query_pairs(float(t.radii.max()), output_type="ndarray")
-    pairs = np.vstack([pairs, pairs[:, ::-1]]).astype(np.int64)
-    i, j = pairs[:, 0], pairs[:, 1]
-    dist = np.linalg.norm(t.centres[i] - t.centres[j], axis=1)
-    ok = (dist + t.radii[j] <= t.radii[i]) & (t.group[i] != t.group[j])
-    ii, jj = i[ok], j[ok]
-    size = np.bincount(t.group, minlength=t.n_groups)
-    dominated = served.copy()
-    if ii.size:
-        gi, gj, dj = t.group[ii], t.group[jj], jj
-        trip = np.unique(np.stack([gi, gj, dj], axis=1), axis=0)
-        pair, count = np.unique(trip[:, :2], axis=0, return_counts=True)
-        below = pair[count == size[pair[:, 1]]]  # rows (g, h): h <= g
-        rel = {(int(a), int(b)) for a, b in below}
-        for g, h in rel:  # g is dropped: h strictly below, or equivalent with a lower index
-            if (h, g) not in rel or h < g:
-                dominated[g] = True
-    return np.flatnonzero(~dominated).astype(np.int64)
+    """Compact ids of the groups a search must serve (see the module doc): slack 0 and the
+    origin rule, as the proven bounds need."""
+    return np.flatnonzero(~dominated_groups(t)).astype(np.int64)

@@ -18,8 +18,9 @@ straight leg adds no length), then fly straight between consecutive stops (the t
 inequality). So one solver serves both: the shortest polyline from the origin (open or
 closed) that meets at least one disk of every *group* (strict: the user's disk; d2d: a pair
 is one group of its two users' disks, an unpaired user its own group), found by
-:mod:`disk_cover.path.cetsp`; for hover, the stops are placed at the meeting points and
-merged (:mod:`disk_cover.path.hover`). Every returned trajectory is checked by
+:mod:`disk_cover.path.cetsp`; the service model (:mod:`disk_cover.service`) then places the
+trajectory's points on it: for hover, the stops at the meeting points, merged
+(:mod:`disk_cover.path.hover`); for flyby, the polyline's turning points. Every returned trajectory is checked by
 :func:`disk_cover.verify_trajectory.check_trajectory`, which shares no code with the solver.
 
 ``time_limit=None`` puts no time cap: a deterministic budget of kicks (restarts) applies, so
@@ -49,17 +50,18 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from disk_cover.errors import InternalError, ParameterError
+from disk_cover.errors import InternalError
+from disk_cover.geometry import polyline
 from disk_cover.instance.model import Instance
 from disk_cover.params import check_flag, check_int, check_time_limit
 from disk_cover.path.cetsp.search import search_route
 from disk_cover.path.coreset import CORESET_ABOVE, grow_route
-from disk_cover.path.hover import hover_stops
 from disk_cover.path.length_bounds import ExactTrajectory, exact_trajectory
 from disk_cover.path.targets import Targets, targets_of
 from disk_cover.result import BOUND_RTOL, check_result, frozen_mapping, relative_gap
+from disk_cover.service import service_model
 from disk_cover.status import Status
-from disk_cover.verify_trajectory import SERVICES, check_trajectory
+from disk_cover.verify_trajectory import check_trajectory
 
 __all__ = ["TrajectoryResult", "shortest_trajectory"]
 
@@ -139,29 +141,6 @@ def _branch_and_bound(
     )  # fmt: skip
 
 
-def _turning_points(
-    origin: NDArray[np.float64], pts: NDArray[np.float64], closed: bool
-) -> NDArray[np.float64]:
-    """``pts`` without the points that lie on the segment from the last kept vertex to the
-    next point (so the polyline, as a set of points, is unchanged). Walked in order: two
-    coincident points must not both be dropped as lying "between" each other."""
-    m = pts.shape[0]
-    if m == 0:
-        return pts
-    scale = 1e-12 * max(1.0, float(np.abs(pts).max()), float(np.abs(origin).max()))
-    ends = np.vstack([pts[1:], origin[None, :]]) if closed else pts[1:]
-    keep = np.ones(m, dtype=bool)
-    last = origin
-    for k in range(ends.shape[0]):
-        p, b = pts[k], ends[k]
-        detour = np.linalg.norm(p - last) + np.linalg.norm(b - p) - np.linalg.norm(b - last)
-        if detour <= scale:
-            keep[k] = False
-        else:
-            last = p
-    return pts[keep]
-
-
 def _checked(
     instance: Instance, points: NDArray[np.float64], service: str, d2d: bool, closed: bool
 ) -> float:
@@ -191,8 +170,7 @@ def _check_args(
     bound_nodes: int,
     fill_time: bool,
 ) -> None:
-    if service not in SERVICES:
-        raise ParameterError("service", service, f"must be one of {SERVICES}")
+    service_model(service)
     check_time_limit("time_limit", time_limit)
     check_int("seed", seed, 0)
     if kicks is not None:
@@ -219,7 +197,8 @@ def shortest_trajectory(
     Parameters
     ----------
     instance: the users, radii, pairs and origin.
-    service: "hover" (stops) or "flyby" (the CETSP).
+    service: the name of a service model (:mod:`disk_cover.service`): "hover" (stops, the
+        default) or "flyby" (the CETSP), or one joined with ``register_service``.
     d2d: a user is also served through its D2D partner.
     closed: return to the origin.
     time_limit: seconds, or None for the deterministic budget only.
@@ -263,11 +242,8 @@ def shortest_trajectory(
             deadline=deadline if fill is None else fill,
             fill_until=fill,
         )
-    verts = np.vstack([targets.origin, route.points] + ([targets.origin] if closed else []))
-    if service == "flyby":
-        points = _turning_points(targets.origin, route.points, closed)
-    else:
-        points = hover_stops(targets, verts)
+    model = service_model(service)
+    points = model.place(targets, polyline(targets.origin, route.points, closed), closed)
     length = _checked(instance, points, service, d2d, closed)
     late = 0.0 if time_limit is None else LATE_SHARE * time_limit + LATE_SECONDS
     exact = _branch_and_bound(targets, length, closed=closed, deadline=deadline,
@@ -275,9 +251,7 @@ def shortest_trajectory(
     bound, method = None, ""
     if exact is not None:
         if exact.points is not None and exact.length is not None and exact.length < length:
-            found = exact.points if service == "flyby" else exact.stops
-            assert found is not None
-            found = found if service == "hover" else _turning_points(targets.origin, found, closed)
+            found = model.place(targets, polyline(targets.origin, exact.points, closed), closed)
             # over a coreset, a shorter trajectory for its targets may miss other users
             if check_trajectory(instance, found, service=service, d2d=d2d, closed=closed).ok:
                 points, length = found, _checked(instance, found, service, d2d, closed)

@@ -7,7 +7,7 @@ it has when new targets join. ``Descent`` takes the search's own steps
 
 insert   every group the route misses, at its cheapest leg (the point of the leg nearest
          the disk centre, projected into the disk; estimate 2 max(0, d - r));
-settle   insert, then the search's settle: the fixed-order SOCP (:mod:`.cetsp.socp`), drop
+settle   insert, then the search's settle: the fixed-order SOCP (:mod:`.fixed_order`), drop
          the visits another leg serves (:func:`.cetsp.essential.redundant_visits`), the SOCP
          again, and insert / SOCP until every group is served;
 climb    LKH reorderings of the visit points (:func:`.cetsp.order.lkh_order`), each settled,
@@ -26,13 +26,8 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
+from disk_cover.geometry import closest_points, polyline, project_disks, route_length
 from disk_cover.path.cetsp.essential import served_legs, unserved_on
-from disk_cover.path.cetsp.geometry import (
-    closest_on_segment,
-    polyline,
-    project_disk,
-    route_length,
-)
 from disk_cover.path.cetsp.steps import Steps
 from disk_cover.path.targets import Targets
 
@@ -81,10 +76,8 @@ def spurs(t: Targets, seq: IntArray, pts: FloatArray, closed: bool) -> tuple[Int
     if disks.size == 0:
         return seq, pts
     a, b, c = verts[legs], verts[legs + 1], t.centres[disks]
-    p = closest_on_segment(a, b, c)
-    q = project_disk(p, c, t.radii[disks])
-    ab = b - a
-    frac = np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    p, frac = closest_points(c, a, b)
+    q = project_disks(p, c, t.radii[disks])
     s = disks.size
     major = np.concatenate([np.arange(seq.size) + 1.0, np.repeat(legs + 0.5, 3)])
     minor = np.concatenate([np.zeros(seq.size), np.repeat(frac, 3)])

@@ -1,11 +1,9 @@
 """Target reduction: which groups a route must be made to serve, and which visits it can drop.
 
-``essential_disks``  a group g is *dominated* by a group h != g when every disk of h lies
-    inside some disk of g (||c_j - c_i|| + r_j <= r_i): any trajectory serving h then
-    serves g, so g needs no visit of its own (Mennell 2009; Lei & Hao 2024 remove such
-    "dominated targets" before the search). Domination is transitive; among groups that
-    dominate each other the lowest index is kept, so no cycle drops all of them. Found with
-    a KD-tree (containment needs ||c_i - c_j|| <= r_max) and two sparse products.
+``essential_disks``  the disks of the groups no other group dominates (every disk of h
+    inside some disk of g: a trajectory serving h serves g), by the toolkit's one
+    domination reduction :func:`disk_cover.path.targets.dominated_groups`, with the
+    search's slack of 1e-9 m.
 ``redundant_visits`` visits whose group is already served by a leg of the route that
     does not touch them (greedy, the largest saving first; legs next to a dropped visit no
     longer count, so what remains stays served).
@@ -22,12 +20,11 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from disk_cover.path.cetsp.geometry import pair_distance, segment_distance
-from disk_cover.path.targets import Targets
+from disk_cover.geometry import pair_distances, segment_distances
+from disk_cover.path.targets import Targets, dominated_groups
 
 __all__ = ["essential_disks", "redundant_visits", "served_legs", "unserved_on"]
 
@@ -35,29 +32,9 @@ _SLACK = 1e-9
 
 
 def essential_disks(t: Targets) -> NDArray[np.int64]:
-    """Indices of the disks of the groups that no other group dominates."""
-    k, g = t.centres.shape[0], t.n_groups
-    pairs = cKDTree(t.centres).query_pairs(float(t.radii.max()) + 1e-12, output_type="ndarray")
-    if pairs.shape[0] == 0:
-        return np.arange(k, dtype=np.int64)
-    i, j = np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]])
-    d = np.linalg.norm(t.centres[i] - t.centres[j], axis=1)
-    inside = d + t.radii[j] <= t.radii[i] + _SLACK  # disk j inside disk i
-    i, j = i[inside], j[inside]
-    member = sp.csr_matrix((np.ones(k), (np.arange(k), t.group)), shape=(k, g))
-    contain = sp.csr_matrix((np.ones(i.size), (j, i)), shape=(k, k))
-    in_group = (contain @ member) > 0  # disk j inside some disk of group g
-    counts = (member.T @ in_group.astype(np.float64)).tocoo()  # [h, g]
-    size = np.bincount(t.group, minlength=g)
-    h, gg, v = counts.row, counts.col, counts.data
-    dom = (v >= size[h]) & (h != gg)
-    h, gg = h[dom], gg[dom]
-    mutual = set(zip(gg.tolist(), h.tolist(), strict=True))
-    drop = np.zeros(g, dtype=bool)
-    for a, b in zip(h.tolist(), gg.tolist(), strict=True):
-        if (a, b) in mutual and a > b:
-            continue
-        drop[b] = True
+    """Indices of the disks of the groups that no other group dominates: the one domination
+    reduction, :func:`disk_cover.path.targets.dominated_groups`, with slack ``_SLACK``."""
+    drop = dominated_groups(t, slack=_SLACK, at_origin=False)
     return np.nonzero(~drop[t.group])[0].astype(np.int64)
 
 
@@ -76,7 +53,7 @@ def served_legs(
         return out
     disk = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])
     leg = np.repeat(np.arange(a.shape[0]), sizes)
-    meets = pair_distance(t.centres[disk], a[leg], b[leg]) <= t.radii[disk] + _SLACK
+    meets = pair_distances(t.centres[disk], a[leg], b[leg]) <= t.radii[disk] + _SLACK
     out[t.group[disk[meets]], leg[meets]] = True
     return out
 
@@ -126,7 +103,8 @@ def unserved_on(
     if hit.all():
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
     disks = np.nonzero(~hit[t.group])[0]
-    return _cheapest(t, disks, segment_distance(t.centres[disks], vertices[:-1], vertices[1:]))
+    dist, _ = segment_distances(t.centres[disks], vertices[:-1], vertices[1:])
+    return _cheapest(t, disks, dist)
 
 
 def _cheapest(

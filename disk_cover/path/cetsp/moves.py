@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
-from disk_cover.path.cetsp.geometry import closest_on_segment, polyline, project_disk
+from disk_cover.geometry import closest_points, polyline, polyline_length, project_disks
 
 __all__ = ["relocate"]
 
@@ -64,7 +64,7 @@ def _gains(
     near[k_all[k_all + 1 < n_legs], k_all[k_all + 1 < n_legs] + 1] = False
     ks, js = np.nonzero(near)
     aa, bb, cc = a[js], b[js], c[ks]
-    q = project_disk(closest_on_segment(aa, bb, cc), cc, r[ks])
+    q = project_disks(closest_points(cc, aa, bb)[0], cc, r[ks])
     cost = (
         np.linalg.norm(q - aa, axis=1)
         + np.linalg.norm(bb - q, axis=1)
@@ -105,7 +105,7 @@ def relocate(
 ) -> tuple[IntArray, FloatArray, int]:
     """(seq, pts, moves): up to ``passes`` rounds of leg-disjoint best-gain relocations."""
     moves = 0
-    length = float(np.linalg.norm(np.diff(polyline(origin, pts, closed), axis=0), axis=1).sum())
+    length = polyline_length(polyline(origin, pts, closed))
     for _ in range(passes):
         if seq.size < 2:
             break

@@ -33,9 +33,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from disk_cover.geometry import route_length
 from disk_cover.path.cetsp.crossover import region_crossover
 from disk_cover.path.cetsp.essential import essential_disks
-from disk_cover.path.cetsp.geometry import route_length
 from disk_cover.path.cetsp.moves import relocate
 from disk_cover.path.cetsp.starts import hitting_visits
 from disk_cover.path.cetsp.steps import Steps

@@ -4,7 +4,9 @@ Shared by the search (:mod:`.search`) and the warm start of the coreset growth
 (:mod:`disk_cover.path.warm`), so that both take exactly the same steps:
 
 order    LKH-3 tour (or open path) through the visit points (:func:`.order.lkh_order`);
-descend  the fixed-order problem solved as an SOCP (:mod:`.socp`);
+descend  the fixed-order problem solved as an SOCP (:func:`disk_cover.path.fixed_order.solve_fixed_order`,
+         Clarabel's default tolerances, no bound); the answer is taken when it is not longer
+         than the points it started from (the route never lengthens);
 drop     the visits whose group another leg already serves (:func:`.essential.redundant_visits`;
          legs next to a dropped visit stop counting, so what remains stays served);
 repair   every group the route misses inserted at its cheapest leg: the point of the leg
@@ -20,10 +22,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from disk_cover.geometry import closest_points, polyline, project_disks, route_length
 from disk_cover.path.cetsp.essential import redundant_visits, served_legs, unserved_on
-from disk_cover.path.cetsp.geometry import closest_on_segment, polyline, project_disk
 from disk_cover.path.cetsp.order import lkh_order
-from disk_cover.path.cetsp.socp import solve_socp
+from disk_cover.path.fixed_order import solve_fixed_order
 from disk_cover.path.targets import Targets
 
 __all__ = ["MAX_REPAIRS", "Steps"]
@@ -65,7 +67,12 @@ class Steps:
 
     def descend(self, seq: IntArray, pts: FloatArray) -> FloatArray:
         self._count("socp_solves")
-        return solve_socp(self.t.origin, pts, self.t.centres[seq], self.t.radii[seq], closed=self.closed)
+        if seq.size == 0:
+            return pts
+        fo = solve_fixed_order(self.t.origin, self.t.centres[seq], self.t.radii[seq],
+                               closed=self.closed, tol=None, bound=False)  # fmt: skip
+        before = route_length(self.t.origin, pts, self.closed)
+        return fo.points if fo.solved and fo.length <= before else pts
 
     def drop(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray]:
         verts = polyline(self.t.origin, pts, self.closed)
@@ -82,12 +89,10 @@ class Steps:
             return seq, pts, True
         self._count("repaired", int(disks.size))
         a, b, c = verts[legs], verts[legs + 1], self.t.centres[disks]
-        q = closest_on_segment(a, b, c)
-        ab = b - a
-        den = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-        frac = np.clip(np.einsum("ij,ij->i", q - a, ab) / den, 1e-3, 1 - 1e-3)
+        q, t = closest_points(c, a, b)
+        frac = np.clip(t, 1e-3, 1 - 1e-3)
         order = np.argsort(np.concatenate([np.arange(seq.size) + 1.0, legs + frac]), kind="stable")
-        new = project_disk(q, c, self.t.radii[disks])
+        new = project_disks(q, c, self.t.radii[disks])
         return np.concatenate([seq, disks])[order], np.vstack([pts, new])[order], False
 
     def settle(self, seq: IntArray, pts: FloatArray) -> tuple[IntArray, FloatArray] | None:

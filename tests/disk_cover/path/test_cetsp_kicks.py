@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from disk_cover.geometry import polyline, route_length, segment_distances
 from disk_cover.path.cetsp.essential import redundant_visits, served_legs, unserved_on
-from disk_cover.path.cetsp.geometry import polyline, route_length, segment_distance
 from disk_cover.path.cetsp.moves import _gains
 from disk_cover.path.cetsp.order import lkh_order
 from disk_cover.path.cetsp.search import search_route
@@ -56,7 +56,7 @@ def test_served_legs_equal_the_dense_distances(seed: int) -> None:
         if spread < 1:
             pts = pts[np.lexsort((pts[:, 0], np.floor(pts[:, 1] / 10)))]
         verts = polyline(t.origin, pts, True)
-        dist = segment_distance(t.centres, verts[:-1], verts[1:])
+        dist, _ = segment_distances(t.centres, verts[:-1], verts[1:])
         served = served_legs(t, verts, cKDTree(t.centres))
         meets = dist <= t.radii[:, None] + 1e-9
         want = np.zeros_like(served)

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from disk_cover import ParameterError, Status, check_trajectory, read_cetsp, shortest_trajectory
+from disk_cover.geometry import route_length
 from disk_cover.path.cetsp.crossover import region_crossover
 from disk_cover.path.cetsp.essential import essential_disks
-from disk_cover.path.cetsp.geometry import route_length
 from disk_cover.path.cetsp.moves import relocate
 from disk_cover.path.cetsp.search import FILL_PATIENCE
 from disk_cover.path.cetsp.starts import hitting_visits

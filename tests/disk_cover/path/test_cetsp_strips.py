@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from disk_cover.path.cetsp.geometry import polyline, route_length
+from disk_cover.geometry import polyline, route_length
 from disk_cover.path.cetsp.search import search_route
 from disk_cover.path.cetsp.steps import Steps
 from disk_cover.path.cetsp.strips import (

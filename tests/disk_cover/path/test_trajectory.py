@@ -125,11 +125,11 @@ def test_a_broken_route_is_caught(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def test_turning_points_keep_a_corner_with_a_twin() -> None:
-    from disk_cover.path.trajectory import _turning_points
+    from disk_cover.geometry import turning_points
 
     o = np.zeros(2)
     pts = np.array([[5.0, 0.0], [10.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
-    out = _turning_points(o, pts, closed=True)
+    out = turning_points(o, pts, closed=True)
     # (5, 0) is on the way to the corner (10, 0), the twin corner is dropped once, not twice
     assert out.tolist() == [[10.0, 0.0], [10.0, 10.0]]
 
