@@ -47,7 +47,10 @@ from scipy import sparse
 
 from disk_cover.geometry import project_disks
 
-__all__ = ["BOUND_TOL", "FixedOrder", "solve_fixed_order", "dual_value", "point_sequence"]
+__all__ = [
+    "BOUND_TOL", "FixedOrder", "solve_fixed_order", "fixed_order_points", "dual_value",
+    "point_sequence",
+]  # fmt: skip
 
 BOUND_TOL = 1e-10
 """Clarabel's gap and feasibility tolerances for the bound (the default of ``tol``)."""
@@ -119,43 +122,87 @@ def _clip(u: NDArray[np.float64]) -> NDArray[np.float64]:
     return u / np.maximum(n, 1.0)
 
 
-def _build(c: NDArray[np.float64], r: NDArray[np.float64]) -> tuple[
-    sparse.csc_matrix, NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int
-]:
-    """Clarabel's (A, b, q) for the point sequence; variable points are those with r > 0.
+def _build(
+    c: NDArray[np.float64], var: NDArray[np.int64], owner: NDArray[np.int64],
+    dc: NDArray[np.float64], dr: NDArray[np.float64],
+) -> tuple[sparse.csc_matrix, NDArray[np.float64], NDArray[np.float64]]:
+    """Clarabel's (A, b, q) for the point sequence q_0..q_m (``c``: the coordinates of the
+    constant points), the variable points ``var`` (ascending) and the disks (``dc``, ``dr``)
+    that hold them: disk i holds point ``owner[i]``.
 
-    Rows 3j..3j+2 are leg j+1's cone s = (t_{j+1}, q_{j+1} - q_j); rows 3m + 3k.. the k-th
-    variable point's disk s = (r, q - c). Columns: t_1..t_m, then (x, y) of each variable
-    point. A is written in CSC form directly (each point column: the leg into it, the leg
-    out of it if any, its disk; rows ascending)."""
-    npts = c.shape[0]
-    m = npts - 1
-    var = np.flatnonzero(r > 0)
-    nv = var.size
-    const = np.ones(npts, dtype=bool)
-    const[var] = False
-    b = np.zeros(3 * m + 3 * nv)
-    cc = np.where(const[:, None], c, 0.0)
+    Rows 3j..3j+2 are leg j+1's cone s = (t_{j+1}, q_{j+1} - q_j); rows 3m + 3i.. disk i's
+    cone s = (r_i, q_{owner[i]} - c_i). Columns: t_1..t_m, then (x, y) of each variable
+    point. Clarabel's form is s = b - A x, so a variable q enters its rows with -1 (the
+    leg into it, its disks) or +1 (the leg out of it), and the constants go to b."""
+    m = c.shape[0] - 1
+    nv, nd = var.size, owner.size
+    col = np.full(m + 1, -1, dtype=np.int64)
+    col[var] = m + 2 * np.arange(nv)
+    cc = np.where((col < 0)[:, None], c, 0.0)
+    b = np.zeros(3 * (m + nd))
     b.reshape(-1, 3)[:m, 1:] = cc[1:] - cc[:-1]
-    disk = b[3 * m :].reshape(nv, 3)
-    disk[:, 0] = r[var]
-    disk[:, 1:] = -c[var]
-    pt = np.repeat(var, 2)
-    d = np.tile(np.arange(2), nv)
-    rows = np.stack([3 * (pt - 1) + 1 + d, 3 * pt + 1 + d, 3 * m + 3 * np.repeat(np.arange(nv), 2) + 1 + d], axis=1)
-    vals = np.tile(np.array([-1.0, 1.0, -1.0]), (pt.size, 1))
-    keep = np.ones_like(rows, dtype=bool)
-    keep[:, 1] = pt < m
-    indices = np.concatenate([3 * np.arange(m), rows[keep]])
-    data = np.concatenate([-np.ones(m), vals[keep]])
-    counts = np.concatenate([np.ones(m, dtype=np.int64), keep.sum(axis=1)])
-    indptr = np.concatenate([[0], np.cumsum(counts)])
+    b.reshape(-1, 3)[m:, 0] = dr
+    b.reshape(-1, 3)[m:, 1:] = -dc
+    legs = np.arange(1, m + 1)
+    rows, cols, vals = [3 * (legs - 1)], [legs - 1], [-np.ones(m)]
+    for d in range(2):
+        into = col[legs] >= 0  # leg j ends at q_j
+        rows.append(3 * (legs[into] - 1) + 1 + d)
+        cols.append(col[legs[into]] + d)
+        vals.append(-np.ones(int(into.sum())))
+        out = col[legs - 1] >= 0  # leg j starts at q_{j-1}
+        rows.append(3 * (legs[out] - 1) + 1 + d)
+        cols.append(col[legs[out] - 1] + d)
+        vals.append(np.ones(int(out.sum())))
+        rows.append(3 * (m + np.arange(nd)) + 1 + d)
+        cols.append(col[owner] + d)
+        vals.append(-np.ones(nd))
     a = sparse.csc_matrix(
-        (data, indices.astype(np.int32), indptr.astype(np.int32)), shape=(b.size, m + 2 * nv)
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(b.size, m + 2 * nv),
     )
+    a.sort_indices()
     q = np.zeros(m + 2 * nv)
     q[:m] = 1.0
-    return a, b, q, var, m
+    return a, b, q
+
+
+def _solve(
+    c: NDArray[np.float64], var: NDArray[np.int64], owner: NDArray[np.int64],
+    dc: NDArray[np.float64], dr: NDArray[np.float64], tol: float | None,
+) -> tuple[NDArray[np.float64] | None, NDArray[np.float64]]:
+    """(points q_0..q_m with the variable ones from Clarabel, or None when it returned no
+    finite answer; the cone duals z)."""
+    m = c.shape[0] - 1
+    a, b, qv = _build(c, var, owner, dc, dr)
+    cones = [clarabel.SecondOrderConeT(3)] * (m + owner.size)
+    sol = clarabel.DefaultSolver(_zeros(qv.size), qv, a, b, cones, _settings(tol)).solve()
+    x = np.asarray(sol.x)
+    if not (x.size == qv.size and np.isfinite(x).all()):
+        return None, np.asarray(sol.z)
+    q_all = c.copy()
+    q_all[var] = x[m:].reshape(-1, 2)
+    return q_all, np.asarray(sol.z)
+
+
+def fixed_order_points(
+    origin: NDArray[np.float64], n_points: int, owner: NDArray[np.int64],
+    centres: NDArray[np.float64], radii: NDArray[np.float64], *, closed: bool,
+    tol: float | None = None,
+) -> NDArray[np.float64] | None:
+    """The shortest trajectory origin -> q_1 -> ... -> q_n (-> origin when ``closed``) with
+    q_{owner[i] + 1} in disk i (``centres[i]``, ``radii[i]``) for every i: a point may lie in
+    several disks (their intersection) or in none. The SOCP of the module doc, with the disk
+    rows per (point, disk). Returns q_1..q_n ((n, 2), as Clarabel gives them, to be checked
+    by the caller: a point in several disks is not projected), or None when Clarabel
+    returned no finite answer. ``tol``: as in :func:`solve_fixed_order`."""
+    o = origin.reshape(1, 2)
+    c = np.vstack([o, np.zeros((n_points, 2))] + ([o] if closed else []))
+    if n_points == 0:
+        return np.zeros((0, 2))
+    var = np.arange(1, n_points + 1, dtype=np.int64)
+    q_all, _ = _solve(c, var, owner.astype(np.int64) + 1, centres, radii, tol)
+    return None if q_all is None else q_all[1 : 1 + n_points]
 
 
 def solve_fixed_order(
@@ -173,20 +220,17 @@ def solve_fixed_order(
         u = _unit(np.diff(c, axis=0))
         length = float(np.linalg.norm(np.diff(c, axis=0), axis=1).sum())
         return FixedOrder(c[1 : 1 + k].copy(), length, dual_value(c, r, u), u)
-    a, b, qv, var, m = _build(c, r)
-    cones = [clarabel.SecondOrderConeT(3)] * (m + var.size)
-    sol = clarabel.DefaultSolver(_zeros(qv.size), qv, a, b, cones, _settings(tol)).solve()
-    x = np.asarray(sol.x)
-    q_all = c.copy()
-    solved = bool(x.size == qv.size and np.isfinite(x).all())
-    if solved:
-        q_all[var] = x[m:].reshape(-1, 2)
+    var = np.flatnonzero(r > 0)
+    q_all, z = _solve(c, var, var, c[var], r[var], tol)
+    solved = q_all is not None
+    if q_all is None:
+        q_all = c.copy()
     q_all = project_disks(q_all, c, r)
     legs = np.diff(q_all, axis=0)
     length = float(np.linalg.norm(legs, axis=1).sum())
     if not bound:
         return FixedOrder(q_all[1 : 1 + k].copy(), length, 0.0, np.zeros_like(legs), solved)
-    lower, u = _dual_bound(c, r, legs, length, np.asarray(sol.z), m + var.size)
+    lower, u = _dual_bound(c, r, legs, length, z, m + var.size)
     return FixedOrder(q_all[1 : 1 + k].copy(), length, lower, u, solved)
 
 

@@ -8,8 +8,10 @@ With the visiting order fixed and every user u assigned to a stop a(u) that serv
 
 is a second-order cone program (w_0 the origin, o the order, r_u the user's radius): the
 objective is a sum of Euclidean norms of affine expressions and each constraint a disk.
-It is built with cvxpy as one vectorised norm per block (``cp.norm(A @ S - W, axis=1)``
-with sparse selection matrices A) and solved with Clarabel.
+It is the fixed-order SOCP of :mod:`disk_cover.path.fixed_order` (the toolkit's one
+builder, on Clarabel's own interface) with several disks on one point:
+:func:`~disk_cover.path.fixed_order.fixed_order_points`. (Until issue 25 it was built here
+with cvxpy; ``bench.compare`` lengths changed by at most ... with the kernel.)
 
 Assignment. Strict mode: every user goes to its nearest stop (which serves it). d2d mode:
 an unpaired user must be covered; of each D2D pair one member is assigned, a covered one,
@@ -40,13 +42,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import sparse
 from scipy.spatial import ConvexHull, QhullError
 
 from disk_cover.errors import ParameterError
 from disk_cover.geometry import path_length, polyline_distance
 from disk_cover.instance.model import Instance
 from disk_cover.params import check_int, check_time_limit
+from disk_cover.path.fixed_order import fixed_order_points
 from disk_cover.path.plan import METHODS, plan_path
 from disk_cover.result import NoBound, frozen_mapping
 from disk_cover.status import Status
@@ -171,33 +173,14 @@ def _hull_cut(
     return users[sel], at[sel]
 
 
-def _path_matrix(
-    m: int, order: NDArray[np.int64], origin: NDArray[np.float64], closed: bool
-) -> tuple[sparse.csr_matrix, NDArray[np.float64]]:
-    """B, b with the legs of the path as the rows of B @ S - b."""
-    k = m + 1 if closed else m
-    rows, cols, vals = [0], [int(order[0])], [1.0]
-    for i in range(1, m):
-        rows += [i, i]
-        cols += [int(order[i]), int(order[i - 1])]
-        vals += [1.0, -1.0]
-    b = np.zeros((k, 2))
-    b[0] = origin
-    if closed:
-        rows.append(m)
-        cols.append(int(order[-1]))
-        vals.append(-1.0)
-        b[m] = -origin
-    return sparse.csr_matrix((vals, (rows, cols)), shape=(k, m)), b
-
-
 def _socp(
     instance: Instance, stops: NDArray[np.float64], order: NDArray[np.int64],
     users: NDArray[np.int64], at: NDArray[np.int64], closed: bool,
 ) -> NDArray[np.float64] | None:
-    """The SOCP's stops (checked against the disks), or None if the solver failed."""
-    import cvxpy as cp
-
+    """The SOCP's stops (checked against the disks), or None if the solver failed. Solved
+    by :func:`disk_cover.path.fixed_order.fixed_order_points` (Clarabel's default
+    tolerances): stop order[k] is the trajectory's point k + 1, and each assigned user's
+    disk holds its stop's point."""
     m = stops.shape[0]
     # work in a frame centred on the stops and scaled by the largest radius
     centre = stops.mean(axis=0)
@@ -206,24 +189,14 @@ def _socp(
     d_old = np.linalg.norm(stops[at] - instance.users[users], axis=1)
     r_allowed = np.maximum(instance.radii[users], d_old)
     r_model = np.maximum(instance.radii[users] * (1.0 - _SHRINK), d_old) / scale
-    b_mat, b_vec = _path_matrix(m, order, (instance.origin - centre) / scale, closed)
-    s = cp.Variable((m, 2))
-    s.value = (stops - centre) / scale
-    objective = cp.Minimize(cp.sum(cp.norm(b_mat @ s - b_vec, 2, axis=1)))
-    constraints = []
-    if users.size:
-        a_mat = sparse.csr_matrix(
-            (np.ones(users.size), (np.arange(users.size), at)), shape=(users.size, m)
-        )
-        constraints.append(cp.norm(a_mat @ s - w, 2, axis=1) <= r_model)
-    problem = cp.Problem(objective, constraints)
-    try:
-        problem.solve(solver=cp.CLARABEL)
-    except cp.SolverError:
+    position = np.empty(m, dtype=np.int64)
+    position[order] = np.arange(m)
+    q = fixed_order_points((instance.origin - centre) / scale, m, position[at], w, r_model,
+                           closed=closed)  # fmt: skip
+    if q is None:
         return None
-    if s.value is None or not np.isfinite(s.value).all():
-        return None
-    new = np.asarray(s.value) * scale + centre
+    new = np.empty_like(stops)
+    new[order] = q * scale + centre
     # pull back any stop a rounding error put outside one of its disks
     dist = np.linalg.norm(new[at] - instance.users[users], axis=1)
     for j in np.unique(at[dist > r_allowed]):

@@ -21,7 +21,8 @@ ascent that computes the candidate edges; LKH's default is max(n / 2, 100)): on 
 routes (bubbles9, ~250 points) the ascent is most of a call, and a period of 20 costs a
 third of the time for the same tours (47 calls of a kick sequence: mean length -0.003 %).
 
-Closed tours use LKH's Delaunay candidate set (1.3 s instead of 2.9 s on 1000 random
+LKH is called through the toolkit's one adapter, :func:`disk_cover.lkh.lkh_tour` (elkai's
+private entry point, checked there). Closed tours use LKH's Delaunay candidate set (1.3 s instead of 2.9 s on 1000 random
 points, the same tour length at 100 trials). LKH is run with a fixed SEED, so the same points give the same order.
 """
 
@@ -31,6 +32,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
+from disk_cover.lkh import lkh_tour
+
 __all__ = ["lkh_order", "OPEN_MATRIX_LIMIT"]
 
 OPEN_MATRIX_LIMIT = 700
@@ -38,16 +41,6 @@ _SCALE_TARGET = 2e6
 _MATRIX_TARGET = 1e5
 _DELAUNAY = "CANDIDATE_SET_TYPE = DELAUNAY\n"
 _MERGE = 1e-6
-
-
-def _solve(problem: str, runs: int, seed: int, trials: int, extra: str = "") -> list[int]:
-    from elkai import _elkai
-
-    params = (
-        f"RUNS = {runs}\nSEED = {seed + 1}\nMAX_TRIALS = {trials}\n{extra}PROBLEM_FILE = :stdin:\n"
-    )
-    tour: list[int] = _elkai.solve_problem(params, problem)
-    return [int(i) - 1 for i in tour]
 
 
 def _rotate(tour: list[int], start: int) -> NDArray[np.int64]:
@@ -67,7 +60,8 @@ def _closed(
         f"TYPE : TSP\nDIMENSION : {len(nodes)}\nEDGE_WEIGHT_TYPE : EUC_2D\n"
         f"NODE_COORD_SECTION\n{lines}\nEOF\n"
     )
-    return _rotate(_solve(problem, runs, seed, trials, _DELAUNAY + extra), 0)
+    tour = lkh_tour(problem, len(nodes), runs=runs, seed=seed, trials=trials, extra=_DELAUNAY + extra)
+    return _rotate(tour, 0)
 
 
 def _open(
@@ -85,7 +79,7 @@ def _open(
         f"TYPE : TSP\nDIMENSION : {n + 1}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
         f"EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n{rows}\nEOF\n"
     )
-    tour = _rotate(_solve(problem, runs, seed, trials, extra), 0)
+    tour = _rotate(lkh_tour(problem, n + 1, runs=runs, seed=seed, trials=trials, extra=extra), 0)
     if tour[1] == n:  # origin, dummy, ...: walk the other way
         tour = np.concatenate([[0], tour[1:][::-1]])
     return tour[tour != n]

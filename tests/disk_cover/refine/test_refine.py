@@ -34,10 +34,11 @@ def test_one_user_the_stop_moves_to_the_disk_edge() -> None:
     inst = Instance(users=np.array([[100.0, 0.0]]), radius=50.0)
     r = refine_path(inst, [[100.0, 0.0]], [0])
     assert r.initial_length == pytest.approx(100.0)
-    assert r.length == pytest.approx(50.0, abs=1e-4)
+    edge = 50.0 * (1 - 1e-6)  # the model's radius is shrunk by 1e-6 (module doc)
+    assert r.length == pytest.approx(100.0 - edge, abs=1e-6)
     assert r.coverage.all_served and r.status is Status.FEASIBLE
     closed = refine_path(inst, [[100.0, 0.0]], [0], closed=True)
-    assert closed.length == pytest.approx(100.0, abs=1e-4)  # 2 * (100 - 50)
+    assert closed.length == pytest.approx(2 * (100.0 - edge), abs=1e-6)  # 2 * (100 - 50)
 
 
 def test_collinear_users_give_the_distance_to_the_far_disk() -> None:
@@ -104,12 +105,18 @@ def test_closed_tour() -> None:
 
 
 def test_solver_failure_falls_back_to_the_input(monkeypatch: pytest.MonkeyPatch) -> None:
-    import cvxpy as cp
+    import types
 
-    def fail(*args: object, **kwargs: object) -> None:
-        raise cp.SolverError("forced")
+    import clarabel
 
-    monkeypatch.setattr(cp.Problem, "solve", fail)
+    class Failing:  # Clarabel returning no finite point (as on a numerical failure)
+        def __init__(self, P: object, q: np.ndarray, *args: object) -> None:
+            self.n = len(q)
+
+        def solve(self) -> object:
+            return types.SimpleNamespace(x=[float("nan")] * self.n, z=[])
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", Failing)
     inst = _instance(4, 100, pairs=False)
     stops = _grid_cover(2000.0, 400.0)
     r = refine_path(inst, stops, np.arange(stops.shape[0]), reorder=None)
