@@ -56,7 +56,7 @@ def _entry() -> Callable[[str, str], Any]:
             f"LKH adapter: {ENTRY_MODULE}.{ENTRY_NAME} is missing in elkai {elkai_version()}; "
             "the interface this toolkit was written for (elkai>=2.0,<3) has changed"
         )
-    return fn  # type: ignore[no-any-return]
+    return fn
 
 
 def lkh_tour(problem: str, dimension: int, *, runs: int, seed: int, trials: int, extra: str = "") -> list[int]:
