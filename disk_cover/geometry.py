@@ -63,9 +63,8 @@ _CHUNK = 2_000_000
 
 def _parameter(dot: NDArray[np.float64], ab2: NDArray[np.float64]) -> NDArray[np.float64]:
     """t = clip(dot / ab2, 0, 1), and 0 where ab2 = 0 (a segment of zero length)."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = dot / ab2
-    return np.where(ab2 > 0, np.clip(np.nan_to_num(t), 0.0, 1.0), 0.0)
+    t = np.divide(dot, ab2, out=np.zeros(np.broadcast(dot, ab2).shape), where=ab2 > 0)
+    return np.clip(t, 0.0, 1.0, out=t)
 
 
 def segment_distances(
@@ -75,15 +74,18 @@ def segment_distances(
     of the nearest point A + t (B - A) of each segment.
 
     points (p, 2), a and b (s, 2) the segments' ends; returns two (p, s) arrays. A segment
-    of zero length (A = B) has t = 0. O(p s) time and memory.
+    of zero length (A = B) has t = 0. O(p s) time and memory. Computed per coordinate (the
+    same operations, in the same order, as ``einsum`` and ``linalg.norm`` over the last
+    axis, at a fraction of their overhead on small arrays).
     """
-    ab = b - a  # (s, 2)
-    ab2 = np.einsum("ij,ij->i", ab, ab)  # (s,)
-    ap = points[:, None, :] - a[None, :, :]  # (p, s, 2)
-    t = _parameter(np.einsum("psk,sk->ps", ap, ab), ab2)
-    q = a[None, :, :] + t[:, :, None] * ab[None, :, :]
-    d = np.linalg.norm(points[:, None, :] - q, axis=2)
-    return d, t
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]  # (s,)
+    ab2 = abx * abx + aby * aby
+    apx = points[:, 0:1] - a[None, :, 0]  # (p, s)
+    apy = points[:, 1:2] - a[None, :, 1]
+    t = _parameter(apx * abx + apy * aby, ab2)
+    dx = points[:, 0:1] - (a[None, :, 0] + t * abx)
+    dy = points[:, 1:2] - (a[None, :, 1] + t * aby)
+    return np.sqrt(dx * dx + dy * dy), t
 
 
 def closest_points(
@@ -91,9 +93,10 @@ def closest_points(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Row-wise: the point q[k] of segment a[k]b[k] nearest points[k], and its parameter
     t[k] in [0, 1] (all (k, 2); t (k,)); the arithmetic of :func:`segment_distances`."""
-    ab = b - a
-    t = _parameter(np.einsum("ij,ij->i", points - a, ab), np.einsum("ij,ij->i", ab, ab))
-    return a + t[:, None] * ab, t
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    t = _parameter((points[:, 0] - a[:, 0]) * abx + (points[:, 1] - a[:, 1]) * aby,
+                   abx * abx + aby * aby)  # fmt: skip
+    return np.stack([a[:, 0] + t * abx, a[:, 1] + t * aby], axis=1), t
 
 
 def pair_distances(
@@ -102,7 +105,8 @@ def pair_distances(
     """Row-wise: the distance of points[k] to the segment a[k]b[k] ((k,); the value
     :func:`segment_distances` gives for that pair)."""
     q, _ = closest_points(points, a, b)
-    return np.asarray(np.linalg.norm(points - q, axis=1))
+    dx, dy = points[:, 0] - q[:, 0], points[:, 1] - q[:, 1]
+    return np.asarray(np.sqrt(dx * dx + dy * dy))
 
 
 def project_disks(
@@ -218,10 +222,16 @@ def turning_points(
 
 def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) -> NDArray[np.float64]:
     """(p,) distance from each point to the polyline through ``path`` ((k, 2), k >= 1
-    vertices; one vertex is a point), by :func:`nearest_segments`."""
+    vertices; one vertex is a point): the least of :func:`segment_distances`, in chunks of
+    at most ``_CHUNK`` point-segment pairs."""
     if path.shape[0] == 1:
-        return np.linalg.norm(points - path[0], axis=1)
-    return nearest_segments(points, path[:-1], path[1:])[0]
+        return np.asarray(np.linalg.norm(points - path[0], axis=1))
+    a, b = path[:-1], path[1:]
+    step = max(1, _CHUNK // a.shape[0])
+    if points.shape[0] <= step:
+        return segment_distances(points, a, b)[0].min(axis=1)
+    return np.concatenate([segment_distances(points[i : i + step], a, b)[0].min(axis=1)
+                           for i in range(0, points.shape[0], step)])  # fmt: skip
 
 
 def path_length(

@@ -11,7 +11,9 @@ objective is a sum of Euclidean norms of affine expressions and each constraint 
 It is the fixed-order SOCP of :mod:`disk_cover.path.fixed_order` (the toolkit's one
 builder, on Clarabel's own interface) with several disks on one point:
 :func:`~disk_cover.path.fixed_order.fixed_order_points`. (Until issue 25 it was built here
-with cvxpy; ``bench.compare`` lengths changed by at most ... with the kernel.)
+with cvxpy: ``bench.path_quality --sections refine`` on the 10 paper instances of data/
+gives the same refined lengths to the centimetre, 14 of 14 rows, in 0.07-0.48 s instead of
+0.17-1.04 s; docs/kernel.md.)
 
 Assignment. Strict mode: every user goes to its nearest stop (which serves it). d2d mode:
 an unpaired user must be covered; of each D2D pair one member is assigned, a covered one,
