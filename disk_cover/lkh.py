@@ -59,7 +59,9 @@ def _entry() -> Callable[[str, str], Any]:
     return fn
 
 
-def lkh_tour(problem: str, dimension: int, *, runs: int, seed: int, trials: int, extra: str = "") -> list[int]:
+def lkh_tour(
+    problem: str, dimension: int, *, runs: int, seed: int, trials: int, extra: str = ""
+) -> list[int]:
     """LKH's tour for the TSPLIB ``problem`` text of ``dimension`` nodes, as node indices
     0..dimension-1 in tour order (starting wherever LKH starts).
 

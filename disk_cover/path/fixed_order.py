@@ -144,24 +144,20 @@ def _build(
     b.reshape(-1, 3)[m:, 0] = dr
     b.reshape(-1, 3)[m:, 1:] = -dc
     legs = np.arange(1, m + 1)
-    rows, cols, vals = [3 * (legs - 1)], [legs - 1], [-np.ones(m)]
-    for d in range(2):
-        into = col[legs] >= 0  # leg j ends at q_j
-        rows.append(3 * (legs[into] - 1) + 1 + d)
-        cols.append(col[legs[into]] + d)
-        vals.append(-np.ones(int(into.sum())))
-        out = col[legs - 1] >= 0  # leg j starts at q_{j-1}
-        rows.append(3 * (legs[out] - 1) + 1 + d)
-        cols.append(col[legs[out] - 1] + d)
-        vals.append(np.ones(int(out.sum())))
-        rows.append(3 * (m + np.arange(nd)) + 1 + d)
-        cols.append(col[owner] + d)
-        vals.append(-np.ones(nd))
+    into = legs[col[legs] >= 0]  # leg j ends at a variable q_j
+    out = legs[col[legs - 1] >= 0]  # leg j starts at a variable q_{j-1}
+    d = np.arange(2)[:, None]  # the x and y rows / columns
+    rows = [3 * (legs - 1), (3 * into - 2 + d).ravel(), (3 * out - 2 + d).ravel(),
+            (3 * (m + np.arange(nd)) + 1 + d).ravel()]  # fmt: skip
+    cols = [legs - 1, (col[into] + d).ravel(), (col[out - 1] + d).ravel(), (col[owner] + d).ravel()]
+    vals = [-np.ones(m), -np.ones(2 * into.size), np.ones(2 * out.size), -np.ones(2 * nd)]
+    r_all, c_all = np.concatenate(rows), np.concatenate(cols)
+    order = np.lexsort((r_all, c_all))  # CSC: by column, rows ascending (no duplicates)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(c_all, minlength=m + 2 * nv))])
     a = sparse.csc_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        (np.concatenate(vals)[order], r_all[order].astype(np.int32), indptr.astype(np.int32)),
         shape=(b.size, m + 2 * nv),
     )
-    a.sort_indices()
     q = np.zeros(m + 2 * nv)
     q[:m] = 1.0
     return a, b, q

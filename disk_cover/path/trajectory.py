@@ -20,8 +20,9 @@ closed) that meets at least one disk of every *group* (strict: the user's disk; 
 is one group of its two users' disks, an unpaired user its own group), found by
 :mod:`disk_cover.path.cetsp`; the service model (:mod:`disk_cover.service`) then places the
 trajectory's points on it: for hover, the stops at the meeting points, merged
-(:mod:`disk_cover.path.hover`); for flyby, the polyline's turning points. Every returned trajectory is checked by
-:func:`disk_cover.verify_trajectory.check_trajectory`, which shares no code with the solver.
+(:mod:`disk_cover.path.hover`); for flyby, the polyline's turning points. Every returned
+trajectory is checked by :func:`disk_cover.verify_trajectory.check_trajectory`, which
+shares no code with the solver.
 
 ``time_limit=None`` puts no time cap: a deterministic budget of kicks (restarts) applies, so
 the same instance and seed give the same trajectory. A time limit can cut that budget short
