@@ -19,7 +19,11 @@ that order index k names node k + 1; a *polyline* is a (k, 2) array of its verti
 The nearest point of segment AB to P is A + t (B - A) with
     t = clip(<P - A, B - A> / ||B - A||^2, 0, 1)   (t = 0 when A = B),
 and the one formula below (:func:`_parameter`) gives t to every function here, so the
-matrix and the row-wise distances agree to the last bit.
+matrix and the row-wise distances agree to the last bit. The distance is |P - (A + t (B - A))|
+(K-means' arithmetic, on which the paper's figures depend: its nearest-segment ties at a
+shared vertex are broken by this rounding); the CETSP search had |(P - A) - t (B - A)|,
+which differs in the last bit and moved 10 of the 28 hover searches on data/ by -0.127 to
++0.048 % (docs/kernel.md).
 
 Everything here is vectorised with numpy. ``shapely`` (GEOS) was considered for the
 point-to-segment distances and not used: every caller needs the (points x segments) matrix
