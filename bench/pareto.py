@@ -201,6 +201,8 @@ def _parser() -> ArgumentParser:
                    help="fixed hover seconds per SP (default: the per-user demand rule)")
     p.add_argument("--demand-mbit", type=float, default=None,
                    help=f"per-user demand in Mbit for the hover rule (default {DEFAULT_HOVER.bits / 1e6:g})")
+    p.add_argument("--no-report", action="store_true",
+                   help="skip the page DIR/report.html (default: write it)")
     return p
 
 
@@ -258,7 +260,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             atomic_write_text(out / "fronts.json", json.dumps(records, indent=1) + "\n")
             atomic_write_text(out / "fronts.csv", fronts_csv(records))
             print(report(rec), flush=True)
-    print(f"wrote {out}/fronts.json, fronts.csv and one figure per instance and mode")
+    page = ""
+    if records and not args.no_report:
+        from bench.report import write_report
+
+        page = f", {write_report(out)}"
+    print(f"wrote {out}/fronts.json, fronts.csv{page} and one figure per instance and mode")
     return 2 if files.bad else 0
 
 

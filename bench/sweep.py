@@ -25,7 +25,8 @@ mid-task has its task rerun by the scheduler, and the row is stored once, when i
 A task that raises is a failed row (status FAILED, its one-line error in ``note``); the
 sweep goes on. At the end of every run, an interrupted or resumed one too,
 ``DIR/results.csv`` holds every row of the store, finished (``bench.compare``'s columns and
-``key``), and ``DIR/report.md`` with its figures summarises them (:mod:`bench.report`).
+``key``), and ``DIR/report.md`` with its figures and the page ``DIR/report.html`` summarise
+them (:mod:`bench.report`; ``--no-report`` skips both).
 
 Exit status: 0; 1 when a row failed, did not verify, or reported fewer SPs than its proven
 bound (named on stderr); 2 for a bad spec or argument (one line); 130 on Ctrl-C.
@@ -263,13 +264,16 @@ def _progress_run(spec: Spec, client: Any, store: Store, args: Any) -> SweepCoun
 
 
 def finish(out: Path, *, report: bool = True) -> list[dict[str, Any]]:
-    """results.csv (and the report) from every row of the store."""
+    """results.csv (and the reports: report.md with its figures, report.html) from every row
+    of the store."""
     rows = finalize(Store(out / "store").rows())
     write_results(rows, out)
     if report and rows:
         from bench.report import write_report
+        from bench.report.sweep import write_markdown
 
-        write_report(rows, out)
+        write_markdown(rows, out)
+        write_report(out)
     return rows
 
 
@@ -291,6 +295,9 @@ def _parser() -> ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default results/sweep-<spec name>)")
     p.add_argument(
         "--resume", action="store_true", help="go on with the store in --out: skip its tasks"
+    )
+    p.add_argument(
+        "--no-report", action="store_true", help="skip report.md and report.html (default: write both)"
     )
     p.add_argument(
         "--retry-failed",
@@ -315,7 +322,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             counts = _progress_run(spec, client, store, args)
     except KeyboardInterrupt:
         interrupted = True
-    rows = finish(out)
+    rows = finish(out, report=not args.no_report)
     wall = time.perf_counter() - t0
     if interrupted:
         mine = len(store.keys() & {t.key for t in spec.tasks})
@@ -328,7 +335,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(
         f"{len(spec.tasks)} tasks: {counts.done} done, {counts.failed} failed, "
         f"{counts.skipped} already stored; {wall:.1f} s wall; wrote {out}/results.csv ({len(rows)} rows)"
-        + (f" and {out}/report.md" if rows else "")
+        + (f", {out}/report.md and report.html" if rows and not args.no_report else "")
     )
     bad = offenders([r for r in rows if r["key"] in {t.key for t in spec.tasks}])
     for line in bad:

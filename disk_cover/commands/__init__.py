@@ -39,6 +39,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "pareto": ("bench.pareto", "SP count / length / energy fronts"),
     "scale": ("bench.scale", "fast_cover and solve_milp at 10^5 to 10^6 users"),
     "cetsp": ("bench.cetsp", "fly-by tours on CETSP sets against best-known lengths"),
+    "report": ("disk_cover.commands.report", "the interactive page of a run folder (report.html)"),
 }
 """Every command: name -> (module, one-line help), in the order ``--help`` lists them."""
 

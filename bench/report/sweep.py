@@ -1,5 +1,5 @@
-"""The sweep's report: ``DIR/report.md`` and its figures, from the finished rows
-(:func:`bench.sweep.finalize`).
+"""The sweep's summary and curves, from the finished rows (:func:`bench.sweep.finalize`):
+``DIR/report.md`` with its static figures (PNG), and the page's interactive curves.
 
 Per (family, method, mode) over the finished rows: the row count and failures, the mean SP
 count, the mean and max SP ratio (stops / the proven lower bound of the instance and mode),
@@ -24,10 +24,11 @@ from matplotlib.figure import Figure
 
 from bench.methods import METHODS
 from bench.output import table_cell
+from bench.report.style import color_of
 from bench.sweep_spec import MODES
 from disk_cover.files import atomic_write_text
 
-__all__ = ["summary", "summary_markdown", "write_report"]
+__all__ = ["series", "summary", "summary_markdown", "sweep_figure", "write_markdown"]
 
 FAILED = "FAILED"
 
@@ -102,7 +103,7 @@ def summary_markdown(rows: Sequence[Mapping[str, Any]]) -> str:
     return head + "".join("| " + " | ".join(_fmt(s[c], c) for c in cols) + " |\n" for s in summ)
 
 
-def _series(
+def series(
     rows: Sequence[Mapping[str, Any]], value: str
 ) -> dict[tuple[str, str, str], tuple[list[float], list[float], list[float], list[float]]]:
     """Per (mode, method, family): x (mean users), mean, min and max of ``value`` over
@@ -141,17 +142,17 @@ def _series(
 def _figure(
     rows: Sequence[Mapping[str, Any]], value: str, ylabel: str, loglog: bool, path: Path
 ) -> Path:
-    series = _series(rows, value)
-    modes = [m for m in MODES if any(k[0] == m for k in series)]
-    families = {k[2] for k in series}
+    lines = series(rows, value)
+    modes = [m for m in MODES if any(k[0] == m for k in lines)]
+    families = {k[2] for k in lines}
     fig = Figure(figsize=(6.0 * max(1, len(modes)), 4.5))
     for i, mode in enumerate(modes):
         ax = fig.add_subplot(1, len(modes), i + 1)
         keys = sorted(
-            (k for k in series if k[0] == mode), key=lambda k: (k[2], _order((k[2], k[1], k[0])))
+            (k for k in lines if k[0] == mode), key=lambda k: (k[2], _order((k[2], k[1], k[0])))
         )
         for key in keys:
-            x, mean, lo, hi = series[key]
+            x, mean, lo, hi = lines[key]
             label = key[1] if len(families) == 1 else f"{key[1]} ({key[2]})"
             (line,) = ax.plot(x, mean, marker="o", label=label)
             ax.fill_between(x, lo, hi, alpha=0.15, color=line.get_color())
@@ -170,8 +171,9 @@ def _figure(
     return path
 
 
-def write_report(rows: Sequence[Mapping[str, Any]], out: Path, *, command: str = "") -> Path:
-    """DIR/report.md, DIR/sp_ratio.png and DIR/runtime.png."""
+def write_markdown(rows: Sequence[Mapping[str, Any]], out: Path, *, command: str = "") -> Path:
+    """DIR/report.md, DIR/sp_ratio.png and DIR/runtime.png (the static figures, from the same
+    :func:`series` as the page's)."""
     out.mkdir(parents=True, exist_ok=True)
     figs = [
         _figure(rows, "sp_ratio", "SPs / proven lower bound", False, out / "sp_ratio.png"),
@@ -191,3 +193,39 @@ def write_report(rows: Sequence[Mapping[str, Any]], out: Path, *, command: str =
     )
     atomic_write_text(out / "report.md", text)
     return out / "report.md"
+
+
+def sweep_figure(rows: Sequence[Mapping[str, Any]], mode: str) -> dict[str, Any]:
+    """The page's curves of one mode (plotly JSON): the SP ratio against the user count and
+    the runtime against it (log-log), one line per method (and family) through the mean over
+    seeds, with the band from the smallest to the largest seed's value."""
+    data: list[dict[str, Any]] = []
+    for panel, (value, xa, ya) in enumerate((("sp_ratio", "x", "y"), ("runtime_s", "x2", "y2"))):
+        lines = series(rows, value)
+        families = {k[2] for k in lines}
+        keys = sorted((k for k in lines if k[0] == mode), key=lambda k: (k[2], _order((k[2], k[1], k[0]))))
+        for key in keys:
+            x, mean, lo, hi = lines[key]
+            name = key[1] if len(families) == 1 else f"{key[1]} ({key[2]})"
+            color = color_of(key[1])
+            common = {"xaxis": xa, "yaxis": ya, "legendgroup": name, "type": "scatter"}
+            data.append({**common, "x": x, "y": lo, "mode": "lines", "line": {"width": 0, "color": color},
+                         "showlegend": False, "hoverinfo": "skip", "name": f"{name} min"})
+            data.append({**common, "x": x, "y": hi, "mode": "lines", "line": {"width": 0, "color": color},
+                         "fill": "tonexty", "fillcolor": color + "26", "showlegend": False,
+                         "hoverinfo": "skip", "name": f"{name} max"})
+            data.append({**common, "x": x, "y": mean, "mode": "lines+markers", "name": name,
+                         "line": {"color": color}, "showlegend": panel == 0,
+                         "customdata": [[a, b] for a, b in zip(lo, hi, strict=True)],
+                         "hovertemplate": f"{name}: %{{x:.0f}} users, mean %{{y:.4g}} "
+                         "(min %{customdata[0]:.4g}, max %{customdata[1]:.4g})<extra></extra>"})
+    layout = {
+        "title": {"text": f"{mode} mode: mean over seeds, band min..max", "font": {"size": 14}},
+        "height": 420, "hovermode": "closest", "plot_bgcolor": "white",
+        "margin": {"l": 60, "r": 20, "t": 60, "b": 50},
+        "xaxis": {"domain": [0, 0.46], "title": {"text": "users (mean over seeds)"}},
+        "yaxis": {"title": {"text": "SPs / proven lower bound"}},
+        "xaxis2": {"domain": [0.56, 1], "anchor": "y2", "type": "log", "title": {"text": "users (mean over seeds)"}},
+        "yaxis2": {"anchor": "x2", "type": "log", "title": {"text": "runtime (s)"}},
+    }
+    return {"data": data, "layout": layout}
