@@ -11,9 +11,10 @@ What it draws, from the plan files and the instance (nothing here plans or refin
   holds them (one colour per UAV);
 - no-fly zones (plan or instance ``no_fly``) as red polygons.
 
-Which users a stop serves is decided by :func:`disk_cover.verify` on the flown stops (the
-toolkit's independent check, not the method that made them): every covered user at its
-nearest stop, a user served through its D2D partner (d2d mode) at its partner's stop.
+Which users a stop serves: those in its disk (the toolkit's coverage kernel), and in d2d mode
+those in no disk whose D2D partner is in it (:func:`disk_cover.verify` on the flown stops, the
+independent check, not the method that made them). A fly-by plan serves along its path, so
+its stops list no users.
 With the shortest trajectory (``trajectory``) and the paper's K-means (``kmeans``) both in
 the run, they are drawn side by side (the others beside the trajectory, hidden until
 toggled); else one panel, every method. Above ``MAX_DRAWN_USERS`` users a seeded uniform
@@ -45,19 +46,21 @@ BESIDE = ("trajectory", "kmeans")
 def served_by_stop(instance: Instance, flown: NDArray[np.float64], d2d: bool) -> tuple[
     list[NDArray[np.int64]], list[NDArray[np.int64]], NDArray[np.int64]
 ]:
-    """Per flown stop, the users it covers (at their nearest stop) and those it serves through
-    their D2D partner; and the unserved users. From :func:`disk_cover.verify`."""
+    """Per flown stop, the users in its disk (a user in several disks is at each) and, in d2d
+    mode, the users in no disk served through a D2D partner in this one; and the unserved
+    users. The disks by :func:`disk_cover.cover.coverage.coverage_matrix` (the toolkit's one
+    coverage kernel), the served and unserved users by :func:`disk_cover.verify`."""
+    from disk_cover.cover.coverage import coverage_matrix
+
     cov = verify(instance, flown, d2d=d2d)
     m = flown.shape[0]
-    direct = [np.zeros(0, dtype=np.int64)] * m
-    via = [np.zeros(0, dtype=np.int64)] * m
-    if m:
-        users = np.nonzero(cov.covered)[0]
-        at = cov.nearest[users]
-        direct = [users[at == k] for k in range(m)]
-        through = np.nonzero(cov.via_partner)[0]
-        at_p = cov.nearest[instance.partner[through]]
-        via = [through[at_p == k] for k in range(m)]
+    if m == 0:
+        return [], [], cov.unserved
+    mat = coverage_matrix(instance, flown).tocsc()
+    direct = [np.sort(mat.indices[mat.indptr[k] : mat.indptr[k + 1]]).astype(np.int64) for k in range(m)]
+    through = np.nonzero(cov.via_partner)[0]
+    partners = instance.partner[through]
+    via = [through[np.isin(partners, direct[k])] for k in range(m)]
     return direct, via, cov.unserved
 
 
@@ -105,10 +108,13 @@ def _stop_text(plan: PlanView, k: int, direct: NDArray[np.int64], via: NDArray[n
     hover = "-" if plan.hover_s is None else f"{plan.hover_s[k]:.1f} s"
     lines = [
         f"<b>{plan.method}</b> stop {k} (visit {k + 1} of {plan.flown.shape[0]}) at ({x:.1f}, {y:.1f})",
-        f"serves {direct.size + via.size} users: {hover_list(direct)}",
     ]
+    if plan.service == "flyby":
+        lines.append("fly-by plan: users are served along the path")
+    else:
+        lines.append(f"covers {direct.size} users: {hover_list(direct)}")
     if via.size:
-        lines.append(f"of them through a D2D partner: {hover_list(via)}")
+        lines.append(f"serves {via.size} more through their D2D partner: {hover_list(via)}")
     lines.append(f"hover time {hover}")
     return "<br>".join(lines)
 
@@ -132,7 +138,7 @@ def _method_traces(
          "marker": {"size": 5, "symbol": "circle-open", "color": color}, "hoverinfo": "skip", **common},
     ]
     shapes: list[dict[str, Any]] = []
-    if instance is not None:
+    if instance is not None and plan.service != "flyby":
         direct, via, unserved = served_by_stop(instance, plan.flown, plan.mode == "d2d")
         texts = [_stop_text(plan, k, direct[k], via[k]) for k in range(plan.flown.shape[0])]
         r = float(instance.radii.max())  # the common radius, or the largest per-user one
