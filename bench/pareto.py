@@ -42,11 +42,10 @@ from disk_cover.energy import (
     DEFAULT_HOVER,
     Front,
     RotaryWing,
-    ServiceDemand,
     build_front,
     mission,
 )
-from disk_cover.energy.mission import hover_from_args
+from disk_cover.energy.mission import Hover, hover_from_args
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text
 from disk_cover.instance.model import Instance

@@ -1,19 +1,13 @@
 """One saved plan file, as the plan viewer draws it.
 
-The plan file format (disk_cover's plan files; ``bench.compare`` writes one per
-(instance, method, mode) to ``DIR/plans/<instance>__<method>__<mode>.json``):
-
-    {"schema": 1, "stops": [[x, y], ...], "order": [i, ...], "mode": "strict" | "d2d",
-     "method": str, "instance": {"name", "file", "sha256"}, "service": "hover" | "flyby",
-     "refined": [[x, y], ...], "hover_s": [s, ...] or s, "meta": {...},
-     "routes": [[[x, y], ...], ...], "no_fly": [[[x, y], ...], ...]}
-
-``stops`` are the method's SPs; ``order`` its own visiting order (absent: as listed);
-``refined`` the SPs the run flew and priced, in visiting order (absent: the stops in their
-order); ``hover_s`` the hover seconds per flown stop (one number: every stop);
-``routes`` a fleet's routes, one polyline per UAV, and ``no_fly`` polygons, both optional
-and drawn when present. The instance, method and mode come from the file's fields, else
-from its name.
+A plan file is read by :func:`disk_cover.planfile.plan_from_dict` (the toolkit's one reader;
+the format is in docs/formats.md), after the two optional drawing keys that other parts of
+the toolkit may add are taken out and checked here: ``routes``, a fleet's routes, one
+polyline ``[[x, y], ...]`` per UAV, and ``no_fly``, polygons ``[[x, y], ...]``. The plan's
+own path is its stops in its own ``order`` (absent: none, and ``own`` is None: the run stood
+the nearest-SP rule in for it); the flown path is ``refined`` (absent: the own path, or the
+stops as listed). The instance, method and mode come from the file's fields, else from its
+name, ``<instance>__<method>__<mode>.json`` as bench.compare writes it.
 """
 
 from __future__ import annotations
@@ -26,8 +20,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from disk_cover.errors import InstanceError
+from disk_cover.instance.validate import point_list
+from disk_cover.planfile import PlanFile, plan_from_dict
 
-__all__ = ["PlanView", "read_plan", "points", "polylines"]
+__all__ = ["DRAWING_KEYS", "PlanView", "read_plan", "polylines"]
+
+DRAWING_KEYS = ("routes", "no_fly")
+"""Optional plan-file keys the viewer draws when present."""
 
 
 @dataclass(frozen=True)
@@ -38,42 +37,33 @@ class PlanView:
     instance: str
     method: str
     mode: str
-    stops: NDArray[np.float64]
-    order: NDArray[np.int64]
-    refined: NDArray[np.float64] | None = None
+    plan: PlanFile
     hover_s: NDArray[np.float64] | None = None
-    service: str = "hover"
     routes: tuple[NDArray[np.float64], ...] = ()
     no_fly: tuple[NDArray[np.float64], ...] = ()
-    instance_file: str | None = None
-    instance_sha256: str | None = None
     meta: dict[str, Any] = field(default_factory=dict)
 
     @property
-    def own(self) -> NDArray[np.float64]:
-        """The method's own trajectory: its stops in its own order."""
-        return self.stops[self.order]
+    def service(self) -> str:
+        return self.plan.service
+
+    @property
+    def own(self) -> NDArray[np.float64] | None:
+        """The plan's own path: its stops in its own order, or None when it has none."""
+        return None if self.plan.order is None else self.plan.own_stops
 
     @property
     def flown(self) -> NDArray[np.float64]:
         """The stops the run flew and priced, in visiting order."""
-        return self.refined if self.refined is not None else self.own
+        return self.plan.refined if self.plan.refined is not None else self.plan.own_stops
 
+    @property
+    def instance_file(self) -> str | None:
+        return self.plan.instance.get("file")
 
-def points(source: str, name: str, value: Any) -> NDArray[np.float64]:
-    """An (m, 2) array of finite numbers, or InstanceError naming ``name``."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InstanceError(source, name, value, "must be a list of [x, y] numbers") from None
-    if arr.size == 0:
-        return np.zeros((0, 2))
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise InstanceError(source, name, value, "must be a list of [x, y] numbers")
-    if not np.isfinite(arr).all():
-        i = int(np.argwhere(~np.isfinite(arr))[0][0])
-        raise InstanceError(source, f"{name}[{i}]", arr[i].tolist(), "must be finite")
-    return arr
+    @property
+    def instance_sha256(self) -> str | None:
+        return self.plan.instance.get("sha256")
 
 
 def polylines(source: str, name: str, value: Any) -> tuple[NDArray[np.float64], ...]:
@@ -82,38 +72,28 @@ def polylines(source: str, name: str, value: Any) -> tuple[NDArray[np.float64], 
         return ()
     if not isinstance(value, list):
         raise InstanceError(source, name, value, "must be a list of lists of [x, y]")
-    return tuple(points(source, f"{name}[{i}]", v) for i, v in enumerate(value))
+    return tuple(point_list(source, f"{name}[{i}]", v, 2) for i, v in enumerate(value))
 
 
-def _order(source: str, value: Any, m: int) -> NDArray[np.int64]:
-    if value is None:
-        return np.arange(m, dtype=np.int64)
-    if not isinstance(value, list) or sorted(value) != list(range(m)):
-        raise InstanceError(source, "order", value, f"must be a permutation of range({m})")
-    return np.asarray(value, dtype=np.int64)
-
-
-def _hover(source: str, value: Any, m: int) -> NDArray[np.float64] | None:
-    if value is None:
+def _hover(source: str, plan: PlanFile, m: int) -> NDArray[np.float64] | None:
+    if plan.hover_s is None:
         return None
-    arr = np.asarray(value, dtype=np.float64) if isinstance(value, list | int | float) else None
-    if arr is not None and arr.ndim == 0:
-        arr = np.full(m, float(arr))
-    if arr is None or arr.shape != (m,) or not (np.isfinite(arr) & (arr >= 0)).all():
-        raise InstanceError(source, "hover_s", value, f"must be a number >= 0 or {m} of them (one per flown stop)")
-    return arr
+    arr = np.broadcast_to(np.asarray(plan.hover_s, dtype=np.float64), (m,)) if np.ndim(plan.hover_s) == 0 else np.asarray(plan.hover_s)
+    if arr.shape != (m,):
+        raise InstanceError(source, "hover_s", f"{arr.size} values", f"must be one number or {m} (one per flown stop)")
+    return np.asarray(arr, dtype=np.float64)
 
 
 def _dict(value: Any) -> dict[str, Any]:
     return value if isinstance(value, dict) else {}
 
 
-def _names(path: Path, data: dict[str, Any]) -> tuple[str, str, str]:
+def _names(path: Path, plan: PlanFile) -> tuple[str, str, str]:
     parts = path.stem.split("__")
-    inst = _dict(data.get("instance"))
-    name = inst.get("name") or (parts[0] if len(parts) == 3 else None)
-    method = data.get("method") or (parts[1] if len(parts) == 3 else None)
-    mode = data.get("mode") or (parts[2] if len(parts) == 3 else None)
+    named = len(parts) == 3
+    name = plan.instance.get("name") or (parts[0] if named else None)
+    method = plan.method or (parts[1] if named else None)
+    mode = plan.mode or (parts[2] if named else None)
     for key, value in (("instance.name", name), ("method", method), ("mode", mode)):
         if not isinstance(value, str) or not value:
             raise InstanceError(str(path), key, value, "missing (and the file is not named <instance>__<method>__<mode>.json)")
@@ -122,39 +102,22 @@ def _names(path: Path, data: dict[str, Any]) -> tuple[str, str, str]:
 
 def read_plan(path: Path) -> PlanView:
     """One plan file, checked (see the module notes)."""
-    import json
+    from bench.report.load import read_json
 
     source = str(path)
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InstanceError(source, "<top>", None, f"cannot read a plan file ({exc})") from None
-    if not isinstance(data, dict):
-        raise InstanceError(source, "<top>", data, "a plan file must be a JSON object")
-    if data.get("schema") != 1:
-        raise InstanceError(source, "schema", data.get("schema"), "must be 1")
-    if "stops" not in data:
-        raise InstanceError(source, "stops", None, "missing required field")
-    stops = points(source, "stops", data["stops"])
-    order = _order(source, data.get("order"), stops.shape[0])
-    refined = None if data.get("refined") is None else points(source, "refined", data["refined"])
-    flown = refined if refined is not None else stops
-    inst = _dict(data.get("instance"))
-    instance, method, mode = _names(Path(path), data)
-    meta = _dict(data.get("meta"))
+    data = read_json(Path(path))
+    drawing = {k: data.pop(k) for k in DRAWING_KEYS if isinstance(data, dict) and k in data}
+    plan = plan_from_dict(data, source=source)
+    instance, method, mode = _names(Path(path), plan)
+    flown = plan.refined if plan.refined is not None else plan.stops
     return PlanView(
         source=Path(path),
         instance=instance,
         method=method,
         mode=mode,
-        stops=stops,
-        order=order,
-        refined=refined,
-        hover_s=_hover(source, data.get("hover_s"), flown.shape[0]),
-        service=str(data.get("service") or "hover"),
-        routes=polylines(source, "routes", data.get("routes")),
-        no_fly=polylines(source, "no_fly", data.get("no_fly")),
-        instance_file=inst.get("file") if isinstance(inst.get("file"), str) else None,
-        instance_sha256=inst.get("sha256") if isinstance(inst.get("sha256"), str) else None,
-        meta=meta,
+        plan=plan,
+        hover_s=_hover(source, plan, flown.shape[0]),
+        routes=polylines(source, "routes", drawing.get("routes")),
+        no_fly=polylines(source, "no_fly", drawing.get("no_fly")),
+        meta=dict(plan.meta),
     )

@@ -65,9 +65,10 @@ def _plans(run: Run, figures: Figures) -> str | None:
     parts = [
         "<p>Per instance and mode, every method's plan as the run saved it (<code>plans/</code>): "
         f"{' and '.join(BESIDE)} side by side when both ran; click a method in the legend to show "
-        "or hide it, double-click to show it alone; hover a stop for the users it serves (by "
-        "<code>disk_cover.verify</code> on the flown stops, each user at its nearest stop) and "
-        "its hover time; drag to zoom, double-click the plot to reset.</p>"
+        "or hide it, double-click to show it alone; hover a stop for the users in its disk and, "
+        "in d2d mode, those it serves through their D2D partner (checked on the flown stops by "
+        "<code>disk_cover.verify</code>), and its hover time; drag to zoom, double-click the "
+        "plot to reset.</p>"
     ]
     for n, (name, modes) in enumerate(by_instance.items()):
         inst = run.instances.get(name)

@@ -4,7 +4,8 @@ What it draws, from the plan files and the instance (nothing here plans or refin
 
 - the users (grey dots) and their D2D pairs (segments);
 - per method, one legend entry that toggles all of its layers: the flown trajectory from
-  the origin (solid), the method's own trajectory through its own stops (dotted), the flown
+  the origin (solid), the method's own trajectory through its own stops (dotted; the
+  nearest-SP rule for a plan without an order, as the run scored it), the flown
   stops (hover: the stop's index in visiting order, the users it serves, its hover time),
   the coverage disks around them (the common radius R, or the largest per-user radius,
   said in the title), users left unserved (red crosses), and a fleet's routes when the plan
@@ -31,6 +32,7 @@ from numpy.typing import NDArray
 
 from bench.report.planview import PlanView
 from bench.report.style import color_of, hover_list, route_color, xy
+from disk_cover.geometry import nearest_order
 from disk_cover.instance.model import Instance
 from disk_cover.verify import verify
 
@@ -129,11 +131,15 @@ def _method_traces(
     common = {"xaxis": xa, "yaxis": ya, "legendgroup": plan.method, "visible": vis}
     origin = instance.origin if instance is not None else np.zeros(2)
     fx, fy = xy(np.vstack([origin, plan.flown]))
-    ox, oy = xy(np.vstack([origin, plan.own]))
+    own = plan.own
+    if own is None:  # no order of its own: the nearest-SP rule stood in for it in the run
+        own = plan.plan.stops[nearest_order(origin, plan.plan.stops)] if plan.plan.stops.size else plan.plan.stops
+    ox, oy = xy(np.vstack([origin, own]))
     traces: list[dict[str, Any]] = [
         {"type": "scatter", "mode": "lines", "x": fx, "y": fy, "name": plan.method, "showlegend": True,
          "line": {"color": color, "width": 2}, "hoverinfo": "skip", **common},
-        {"type": "scatter", "mode": "lines+markers", "x": ox, "y": oy, "name": f"{plan.method}: own path",
+        {"type": "scatter", "mode": "lines+markers", "x": ox, "y": oy,
+         "name": f"{plan.method}: own path" + (" (nearest-SP rule)" if plan.own is None else ""),
          "showlegend": False, "line": {"color": color, "width": 1, "dash": "dot"},
          "marker": {"size": 5, "symbol": "circle-open", "color": color}, "hoverinfo": "skip", **common},
     ]
