@@ -5,7 +5,8 @@ What each kind of folder holds (any mix is read; at least one of the three row s
     results.json        bench.compare's rows (a JSON list of records, bench.output.COLUMNS)
     plans/*.json        one plan file per (instance, method, mode) (disk_cover.planfile)
     run.json            the command, settings and instance files of the run
-    results.csv         bench.sweep's finished rows (typed by bench.store.SCHEMA), beside store/
+    results.csv         bench.sweep's finished rows (typed by bench.store.SCHEMA), and each
+                        task's spec (family, grid point, seed) from store/
     fronts.json         bench.pareto's fronts
 
 Everything is checked here, once: a file that is not what its name says is an
@@ -86,9 +87,21 @@ def _rows_json(path: Path) -> tuple[dict[str, Any], ...]:
     return tuple(data)
 
 
-def _cell(text: str, kind: pa.DataType, where: str, source: str) -> Any:
+def _literal(text: str) -> Any:
+    """A cell of a column the store does not type: an int, a float, a flag, else the text."""
+    for parse in (int, float):
+        try:
+            return parse(text)
+        except ValueError:
+            pass
+    return {"True": True, "False": False}.get(text, text)
+
+
+def _cell(text: str, kind: pa.DataType | None, where: str, source: str) -> Any:
     if text == "":
         return None
+    if kind is None:
+        return _literal(text)
     try:
         if pa.types.is_integer(kind):
             return int(text)
@@ -104,7 +117,8 @@ def _cell(text: str, kind: pa.DataType, where: str, source: str) -> Any:
 
 
 def read_rows_csv(path: Path) -> tuple[dict[str, Any], ...]:
-    """bench.sweep's results.csv, each cell typed by its store column (empty: None)."""
+    """bench.sweep's results.csv, each cell typed by its store column (empty: None; a column
+    the store does not hold: an int, float or flag when it reads as one)."""
     types = {f.name: f.type for f in SCHEMA}
     try:
         with open(path, encoding="utf-8", newline="") as fh:
@@ -116,10 +130,20 @@ def read_rows_csv(path: Path) -> tuple[dict[str, Any], ...]:
         for key in ("instance", "method", "mode"):
             if not rec.get(key):
                 raise InstanceError(str(path), f"row {i + 1}.{key}", rec.get(key), "must not be empty")
-        rows.append(
-            {k: _cell(v or "", types.get(k, pa.string()), f"row {i + 1}.{k}", str(path)) for k, v in rec.items()}
-        )
+        rows.append({k: _cell(v or "", types.get(k), f"row {i + 1}.{k}", str(path)) for k, v in rec.items()})
     return tuple(rows)
+
+
+def sweep_rows(folder: Path) -> tuple[dict[str, Any], ...]:
+    """A sweep's rows: results.csv as written, with each task's spec (family, grid point,
+    seed, ...) from its row in the store (``DIR/store``, by key), which results.csv leaves out."""
+    from bench.store import SPEC_COLUMNS, Store
+
+    rows = read_rows_csv(folder / "results.csv")
+    keys = [r["key"] for r in rows if r.get("key")]
+    spec = {r["key"]: r for r in Store(folder / "store").rows(keys)} if keys else {}
+    return tuple({**r, **{c: spec[r["key"]][c] for c in SPEC_COLUMNS}} if r.get("key") in spec else r
+                 for r in rows)
 
 
 def _fronts(path: Path) -> tuple[dict[str, Any], ...]:
@@ -130,7 +154,7 @@ def _fronts(path: Path) -> tuple[dict[str, Any], ...]:
         if not isinstance(rec, dict) or not isinstance(rec.get("points"), list):
             raise InstanceError(str(path), f"[{i}].points", rec, "each front must hold a list of points")
         for j, p in enumerate(rec["points"]):
-            for key in ("n_stops", "length", "energy_j"):
+            for key in ("n_stops", "length", "energy_kj"):
                 if not isinstance(p, dict) or not isinstance(p.get(key), int | float):
                     raise InstanceError(str(path), f"[{i}].points[{j}].{key}", p, "must be a number")
     return tuple(data)
@@ -211,7 +235,7 @@ def read_run(folder: Path) -> Run:
     if (folder / "results.json").is_file():
         kind, rows = "compare", _rows_json(folder / "results.json")
     elif (folder / "results.csv").is_file():
-        kind, rows = "sweep", read_rows_csv(folder / "results.csv")
+        kind, rows = "sweep", sweep_rows(folder)
     else:
         kind, rows = "pareto", ()
     fronts = _fronts(folder / "fronts.json") if (folder / "fronts.json").is_file() else ()

@@ -159,40 +159,51 @@ def test_huge_instances_are_sampled_and_say_so(report_run: Path, monkeypatch: py
     assert len(users["x"]) == 12 and "12 of 40 users drawn" in fig["layout"]["title"]["text"]
 
 
-def _sweep_folder(report_run: Path, out: Path) -> Path:
+def sweep_folder(report_run: Path, out: Path) -> list[dict[str, Any]]:
+    """A sweep folder (results.csv and its store) of the run's rows, two grid points."""
+    from bench.store import Store
     from bench.sweep import write_results
 
     rows = json.loads((report_run / "results.json").read_text())
     for i, r in enumerate(rows):
         r.update(key=f"k{i}", family="hppp", label=f"n{r['users']}", seed=i % 2)
+        Store(out / "store").put(r)
     write_results(rows, out)
-    return out
+    return rows
 
 
 def test_a_sweep_folder_gets_its_table_and_curves(report_run: Path, tmp_path: Path) -> None:
-    out = _sweep_folder(report_run, tmp_path / "sweep")
-    parsed = Page(write_report(out).read_text())
-    rows = json.loads((report_run / "results.json").read_text())
+    rows = sweep_folder(report_run, tmp_path / "sweep")
+    parsed = Page(write_report(tmp_path / "sweep").read_text())
     assert len(parsed.rows) == len(rows)
     for cells, row in zip(parsed.rows, rows, strict=True):
-        assert all(json.loads(raw) == row.get(k, int(row["key"][1:]) % 2 if k == "seed" else None)
-                   or k in ("family", "label") for k, raw, _ in cells)
+        assert {k for k, _, _ in cells} >= {"family", "label", "seed", "sp_ratio", "path_length"}
+        for key, raw, _ in cells:
+            assert json.loads(raw) == row[key], (key, raw, row[key])
     figures = json.loads(parsed.scripts["report-data"])["figures"]
     assert set(figures) == {"sweep-strict", "sweep-d2d"}
-    names = {t["name"] for t in figures["sweep-strict"]["data"] if t.get("showlegend")}
-    assert names == {"trajectory", "kmeans"}
+    lines = {t["name"]: t for t in figures["sweep-strict"]["data"] if t.get("showlegend")}
+    assert set(lines) == {"trajectory", "kmeans"}
+    strict = [r for r in rows if r["mode"] == "strict" and r["method"] == "kmeans"]
+    users = sorted({r["users"] for r in strict})
+    assert lines["kmeans"]["x"] == users  # one point per grid point, at its user count
+    assert lines["kmeans"]["y"] == [np.mean([r["stops"] / r["lower_bound"] for r in strict if r["users"] == u])
+                                    for u in users]
 
 
 def test_a_pareto_folder_gets_its_fronts(tmp_path: Path) -> None:
     rec = {"instance": "t", "mode": "strict", "min_stops": 3, "min_stops_status": "OPTIMAL",
-           "points": [{"n_stops": 3, "length": 900.0, "energy_j": 41000.0, "mission_s": 80.0, "source": "milp"},
-                      {"n_stops": 5, "length": 700.0, "energy_j": 43000.0, "mission_s": 90.0, "source": "kmeans"}],
-           "baselines": {"kmeans": {"n_stops": 6, "length": 990.0, "energy_j": 45000.0, "mission_s": 99.0}}}
+           "points": [{"n_stops": 3, "length": 900.0, "energy_kj": 41.0, "mission_s": 80.0, "source": "milp"},
+                      {"n_stops": 5, "length": 700.0, "energy_kj": 43.0, "mission_s": 90.0, "source": "kmeans"}],
+           "baselines": {"kmeans": {"n_stops": 6, "length": 990.0, "energy_kj": 45.0, "mission_s": 99.0,
+                                    "toolkit_length": 800.0, "toolkit_energy_kj": 42.5}}}
     (tmp_path / "fronts.json").write_text(json.dumps([rec]))
     fig = json.loads(Page(write_report(tmp_path).read_text()).scripts["report-data"])["figures"]["front-0"]
     front = [t for t in fig["data"] if t["name"] == "front"]
     assert front[0]["x"] == [900.0, 700.0] and front[1]["x"] == [41.0, 43.0]
     assert front[0]["y"] == [3, 5]
+    toolkit = [t for t in fig["data"] if t["name"] == "kmeans (toolkit path)"]
+    assert [t["x"] for t in toolkit] == [[800.0], [42.5]]
 
 
 def test_bad_folders_and_files_are_the_toolkits_errors(report_run: Path, tmp_path: Path) -> None:
@@ -205,8 +216,11 @@ def test_bad_folders_and_files_are_the_toolkits_errors(report_run: Path, tmp_pat
     plan_file.write_text(json.dumps({**rec, "order": [0, 0]}))
     with pytest.raises(InstanceError, match=rf"{re.escape(plan_file.name)}: field 'order'"):
         write_report(run_dir)
-    plan_file.write_text(json.dumps({**rec, "hover_s": [-1.0] * len(rec["refined"])}))
-    with pytest.raises(InstanceError, match="field 'hover_s'"):
+    plan_file.write_text(json.dumps({**rec, "hover_s": [1.0] * (len(rec["refined"]) + 1)}))
+    with pytest.raises(InstanceError, match="field 'hover_s' .*one per flown stop"):
+        write_report(run_dir)
+    plan_file.write_text(json.dumps({**rec, "routes": [[[0, 0], [1, float("nan")]]]}))
+    with pytest.raises(InstanceError, match=r"field 'routes\[0\]"):
         write_report(run_dir)
     plan_file.write_text(json.dumps(rec))
     (run_dir / "results.json").write_text('{"rows": []}')
