@@ -24,8 +24,8 @@ sweep that is stopped and started again does every task exactly once; a worker l
 mid-task has its task rerun by the scheduler, and the row is stored once, when it arrives.
 A task that raises is a failed row (status FAILED, its one-line error in ``note``); the
 sweep goes on. At the end of every run, an interrupted or resumed one too,
-``DIR/results.csv`` holds every row of the store, finished (``bench.compare``'s columns and
-``key``), and ``DIR/report.md`` with its figures and the page ``DIR/report.html`` summarise
+``DIR/results.csv`` holds every row of the store, finished (``bench.compare``'s columns,
+``key`` and the task's spec), and ``DIR/report.md`` with its figures and the page ``DIR/report.html`` summarise
 them (:mod:`bench.report`; ``--no-report`` skips both).
 
 Exit status: 0; 1 when a row failed, did not verify, or reported fewer SPs than its proven
@@ -51,7 +51,7 @@ from bench.compare import Row, Settings, evaluate_instance, guard
 from bench.executor import dask_client, one_line, run_unordered
 from bench.methods import METHODS
 from bench.output import COLUMNS
-from bench.store import Store
+from bench.store import SPEC_COLUMNS, Store
 from bench.sweep_spec import MODES, Spec, Task, load_spec
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError
@@ -61,7 +61,7 @@ __all__ = ["FAILED", "finalize", "main", "run_sweep", "run_task", "write_results
 
 PROG = "python -m bench.sweep"
 FAILED = "FAILED"
-CSV_COLUMNS = [*COLUMNS, "key"]
+CSV_COLUMNS = [*COLUMNS, "key", *SPEC_COLUMNS]
 
 
 # ----------------------------------------------------------------------------- one task
@@ -164,7 +164,8 @@ def finalize(rows: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def write_results(rows: Sequence[Mapping[str, Any]], out: Path) -> Path:
-    """DIR/results.csv: every finished row, bench.compare's columns and the key."""
+    """DIR/results.csv: every finished row, bench.compare's columns, the key and the task's
+    spec (family, label, generator, params, seed, time limits)."""
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore")
     writer.writeheader()

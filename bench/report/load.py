@@ -135,11 +135,14 @@ def read_rows_csv(path: Path) -> tuple[dict[str, Any], ...]:
 
 
 def sweep_rows(folder: Path) -> tuple[dict[str, Any], ...]:
-    """A sweep's rows: results.csv as written, with each task's spec (family, grid point,
-    seed, ...) from its row in the store (``DIR/store``, by key), which results.csv leaves out."""
+    """A sweep's rows: results.csv as written; a results.csv without the tasks' spec
+    (family, grid point, seed, ...: written before bench.sweep kept them there) gets it from
+    each row's task in the store (``DIR/store``, by key)."""
     from bench.store import SPEC_COLUMNS, Store
 
     rows = read_rows_csv(folder / "results.csv")
+    if not rows or all(c in rows[0] for c in SPEC_COLUMNS):
+        return rows
     keys = [r["key"] for r in rows if r.get("key")]
     spec = {r["key"]: r for r in Store(folder / "store").rows(keys)} if keys else {}
     return tuple({**r, **{c: spec[r["key"]][c] for c in SPEC_COLUMNS}} if r.get("key") in spec else r

@@ -1,10 +1,12 @@
 // The report page's script: the table's sorting and filters, then plotly (inlined, gzip and
 // base64, unpacked here with the browser's DecompressionStream: no network), then the figures,
 // each drawn when its section is first opened. window.report holds the state the tests read:
-// ready (every open figure drawn), plots (figure id -> plotly div), error.
+// ready (every open figure drawn), plots (figure id -> plotly div), error, ms (milliseconds
+// from navigation to: the table ready, plotly loaded, the open figures drawn).
 (function () {
   "use strict";
-  const state = (window.report = { ready: false, plots: {}, error: null });
+  const state = (window.report = { ready: false, plots: {}, error: null, ms: {} });
+  const mark = (name) => (state.ms[name] = Math.round(performance.now()));
   const data = JSON.parse(document.getElementById("report-data").textContent);
 
   function setupTable() {
@@ -45,10 +47,12 @@
   }
 
   async function loadPlotly() {
-    const packed = document.getElementById("plotly-gz").textContent.trim();
-    const bytes = Uint8Array.from(atob(packed), (c) => c.charCodeAt(0));
+    const packed = atob(document.getElementById("plotly-gz").textContent.trim());
+    const bytes = new Uint8Array(packed.length);
+    for (let i = 0; i < packed.length; i += 1) bytes[i] = packed.charCodeAt(i);
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
     const code = await new Response(stream).text();
+    mark("unpacked");
     const script = document.createElement("script");
     script.textContent = code;
     document.head.appendChild(script);
@@ -64,6 +68,7 @@
 
   async function main() {
     setupTable();
+    mark("table");
     if (!Object.keys(data.figures).length) {
       state.ready = true;
       return;
@@ -72,6 +77,7 @@
       throw new Error("this browser has no DecompressionStream: the figures need a browser of 2023 or later");
     }
     await loadPlotly();
+    mark("plotly");
     document.querySelectorAll("details").forEach((d) =>
       d.addEventListener("toggle", () => {
         if (d.open) d.querySelectorAll(".plot").forEach(render);
@@ -81,6 +87,7 @@
       (div) => !div.closest("details") || div.closest("details").open
     );
     await Promise.all(open.map(render));
+    mark("drawn");
     state.ready = true;
   }
 

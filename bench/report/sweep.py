@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from bench.methods import METHODS
 from bench.output import table_cell
@@ -142,6 +141,8 @@ def series(
 def _figure(
     rows: Sequence[Mapping[str, Any]], value: str, ylabel: str, loglog: bool, path: Path
 ) -> Path:
+    from matplotlib.figure import Figure
+
     lines = series(rows, value)
     modes = [m for m in MODES if any(k[0] == m for k in lines)]
     families = {k[2] for k in lines}
