@@ -19,7 +19,8 @@ import inspect
 import sys
 from collections.abc import Sequence
 
-from disk_cover.cli import EXIT_BAD_INPUT, report, run
+from disk_cover.cli import EXIT_BAD_INPUT, run
+from disk_cover.cli import report as report_error  # not `report`: the report command's module
 
 __all__ = ["COMMANDS", "PROG", "main"]
 
@@ -62,7 +63,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0 if args else EXIT_BAD_INPUT
     name, rest = args[0], args[1:]
     if name not in COMMANDS:
-        report(PROG, f"unknown command {name!r} (known: {', '.join(COMMANDS)})")
+        report_error(PROG, f"unknown command {name!r} (known: {', '.join(COMMANDS)})")
         return EXIT_BAD_INPUT
     module = importlib.import_module(COMMANDS[name][0])
     prog = f"{PROG} {name}"
