@@ -34,7 +34,7 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-f
 
 def synthetic_sweep(spec_path: str, out: Path, seed: int = 0) -> Path:
     """A sweep folder of every task of the spec, each row's numbers made up (seeded)."""
-    from bench.store import Store
+    from bench.harness.store import Store
     from bench.sweep import finalize, write_results
     from bench.sweep_spec import load_spec
 
@@ -127,7 +127,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     if browser and not CHROMIUM.exists():
         raise ParameterError("--no-browser", False, f"no {CHROMIUM}: apt-get install -y chromium, or pass --no-browser")
     if args.synthetic_sweep:
-        from bench.output import check_writable
+        from bench.harness.output import check_writable
         from bench.sweep_spec import load_spec
 
         stem = Path(args.synthetic_sweep).stem

@@ -2,10 +2,10 @@
 
 What each kind of folder holds (any mix is read; at least one of the three row sources):
 
-    results.json        bench.compare's rows (a JSON list of records, bench.output.COLUMNS)
+    results.json        bench.compare's rows (a JSON list of records, bench.harness.output.COLUMNS)
     plans/*.json        one plan file per (instance, method, mode) (disk_cover.planfile)
     run.json            the command, settings and instance files of the run
-    results.csv         bench.sweep's finished rows (typed by bench.store.SCHEMA), and each
+    results.csv         bench.sweep's finished rows (typed by bench.harness.store.SCHEMA), and each
                         task's spec (family, grid point, seed) from store/
     fronts.json         bench.pareto's fronts
 
@@ -27,8 +27,8 @@ from typing import Any
 
 import pyarrow as pa
 
+from bench.harness.store import SCHEMA
 from bench.report.planview import PlanView, read_plan
-from bench.store import SCHEMA
 from disk_cover.errors import DiskCoverError, InstanceError, ParameterError
 from disk_cover.instance.model import Instance, load_instance
 
@@ -138,7 +138,7 @@ def sweep_rows(folder: Path) -> tuple[dict[str, Any], ...]:
     """A sweep's rows: results.csv as written; a results.csv without the tasks' spec
     (family, grid point, seed, ...: written before bench.sweep kept them there) gets it from
     each row's task in the store (``DIR/store``, by key)."""
-    from bench.store import SPEC_COLUMNS, Store
+    from bench.harness.store import SPEC_COLUMNS, Store
 
     rows = read_rows_csv(folder / "results.csv")
     if not rows or all(c in rows[0] for c in SPEC_COLUMNS):

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.methods import METHODS
+from bench.harness.methods import METHODS
 from disk_cover.instance.model import Instance
 
 __all__ = ["HOVER_USERS", "color_of", "route_color", "hover_list", "xy", "panel_layout"]
@@ -22,7 +22,7 @@ HOVER_USERS = 24
 
 
 def color_of(method: str) -> str:
-    """One colour per method, the same in every figure (bench.methods' order)."""
+    """One colour per method, the same in every figure (bench.harness.methods' order)."""
     names = list(METHODS)
     i = names.index(method) if method in names else len(names) + sum(map(ord, method))
     return PALETTE[i % len(PALETTE)]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import bench.compare as compare
-import bench.methods as methods
+import bench.harness.methods as methods
 from disk_cover import load_instance
 from disk_cover.cli import run
 from disk_cover.status import Status
@@ -83,7 +83,7 @@ def _lying_method(instance, *, d2d, seed, time_limit):  # type: ignore[no-untype
 def _args(files: list[Path], out: Path, method: str = "greedy") -> list[str]:
     return [
         "--instances", *map(str, files), "--methods", method, "--modes", "strict",
-        "--out", str(out), "--no-figures",
+        "--out", str(out), "--no-figures", "--quiet",
     ]  # fmt: skip
 
 

@@ -161,7 +161,7 @@ def test_huge_instances_are_sampled_and_say_so(report_run: Path, monkeypatch: py
 
 def sweep_folder(report_run: Path, out: Path) -> list[dict[str, Any]]:
     """A sweep folder (results.csv and its store) of the run's rows, two grid points."""
-    from bench.store import Store
+    from bench.harness.store import Store
     from bench.sweep import write_results
 
     rows = json.loads((report_run / "results.json").read_text())

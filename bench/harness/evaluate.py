@@ -19,9 +19,9 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from bench.lower_bound import proven_length_bound, proven_lower_bound
-from bench.methods import METHODS, Cover, MethodSpec, as_cover, resolve, run_method
-from bench.paths import Pathed, best_path, own_path
+from bench.harness.lower_bound import proven_length_bound, proven_lower_bound
+from bench.harness.methods import METHODS, Cover, MethodSpec, as_cover, resolve, run_method
+from bench.harness.paths import Pathed, best_path, own_path
 from disk_cover.energy.mission import DEFAULT_HOVER, Hover, mission_columns
 from disk_cover.errors import ParameterError
 from disk_cover.instance.model import Instance, load_instance
@@ -58,6 +58,7 @@ class Row:
         certificate), computed whether or not the trajectory method ran.
     path_gap: :func:`path_gap` of path_length and path_lower_bound (0 for a zero-length
         optimum); None for an unverified plan.
+    (path_length, energy_kj, mission_s and own_length are None in a FAILED row only.)
     energy_kj, mission_s: the mission along the toolkit's path (disk_cover.energy.mission:
         the rotary-wing model of Zeng, Xu and Zhang 2019 at the settings' speed and hover
         rule; defaults: the maximum-range speed, hover time from the default demand).
@@ -83,14 +84,14 @@ class Row:
     stops: int
     lower_bound: int | None
     sp_ratio: float | None
-    path_length: float
+    path_length: float | None
     path_method: str
     path_ratio: float | None
     path_lower_bound: float | None
     path_gap: float | None
-    energy_kj: float
-    mission_s: float
-    own_length: float
+    energy_kj: float | None
+    mission_s: float | None
+    own_length: float | None
     path_opt: float | None
     own_path_ratio: float | None
     runtime_s: float
@@ -116,7 +117,7 @@ class Row:
 class Settings:
     """What to run.
 
-    methods: method names (of bench.methods.METHODS, or ``NAME=MODULE:FUNCTION``; resolved
+    methods: method names (of bench.harness.methods.METHODS, or ``NAME=MODULE:FUNCTION``; resolved
         when the settings are made, so an unknown name is refused before any work).
     modes: of MODES. time_limit: seconds per method (MILP, trajectory, K-means). The rest:
     the path time limit (None: plan_path's own), the figure folder (None: no figures), the
@@ -220,7 +221,7 @@ def evaluate_instance(instance: Instance, settings: Settings,
         mode_rows, covers, pathed = evaluate_mode(instance, mode, settings)
         rows.extend(mode_rows)
         if settings.plans_dir is not None:
-            from bench.output import write_plans
+            from bench.harness.output import write_plans
 
             write_plans(settings.plans_dir, instance, mode, covers, pathed, mode_rows,
                         ref or {"name": instance.name}, settings.hover)
@@ -251,9 +252,8 @@ def _path(instance: Instance, d2d: bool, cover: Cover, settings: Settings) -> tu
 
 def failed_rows(instance: Instance, mode: str, method: str, error: str) -> Row:
     """The row of a method (or a whole instance) that raised: FAILED, the error in the note."""
-    nan = float("nan")
-    return Row(instance.name, method, mode, instance.n, 0, None, None, nan, "-", None, None,
-               None, nan, nan, nan, None, None, 0.0, False, Status.FAILED, error,
+    return Row(instance.name, method, mode, instance.n, 0, None, None, None, "-", None, None,
+               None, None, None, None, None, None, 0.0, False, Status.FAILED, error,
                unserved=instance.n)
 
 
@@ -326,7 +326,7 @@ def _figure(instance: Instance, d2d: bool, rows: Sequence[Row],
 
 
 def _safe(name: str) -> str:
-    from bench.output import safe_stem
+    from bench.harness.output import safe_stem
 
     return safe_stem(name)
 

@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from bench.evaluate import Row
-from bench.guard import offences
-from bench.methods import METHODS
+from bench.harness.evaluate import Row
+from bench.harness.guard import offences
+from bench.harness.methods import METHODS
 from disk_cover.errors import ParameterError
 from disk_cover.files import atomic_write_text, write_json_csv
 
@@ -146,8 +146,10 @@ def markdown_table(rows: Sequence[Row], columns: Sequence[str] = COLUMNS) -> str
     return _table([r.record() for r in rows], columns)
 
 
-def _mean(values: list[float]) -> float | None:
-    return float(np.mean(values)) if values else None
+def _mean(values: Sequence[float | None]) -> float | None:
+    """The mean of the values that are there (None for none)."""
+    present = [v for v in values if v is not None]
+    return float(np.mean(present)) if present else None
 
 
 def summary_rows(rows: Sequence[Row]) -> list[dict[str, Any]]:
