@@ -87,6 +87,20 @@ def open_seconds(page_path: Path, repeat: int) -> tuple[list[float], int, list[d
     return times, foreign, marks
 
 
+def screenshot(page_path: Path, png: Path) -> None:
+    """A PNG of the page's first figure (the first plan viewer, else the first figure)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        page = browser.new_page(viewport={"width": 1300, "height": 900})
+        page.goto(page_path.resolve().as_uri())
+        page.wait_for_function("window.report && (window.report.ready || window.report.error)", timeout=120_000)
+        target = page.locator("details[open]").first if page.locator("details[open]").count() else page.locator(".plot").first
+        target.screenshot(path=str(png))
+        browser.close()
+
+
 def measure(folder: Path, repeat: int, browser: bool) -> dict[str, Any]:
     from bench.report import read_run, write_report
 
@@ -115,6 +129,8 @@ def _parser() -> ArgumentParser:
                    help="where the synthetic sweep folder goes (default results/report_speed/)")
     p.add_argument("--repeat", type=int, default=3, help="writes and opens per folder (default 3)")
     p.add_argument("--no-browser", action="store_true", help="skip the opening time (no chromium needed)")
+    p.add_argument("--screenshot", default=None, metavar="PNG",
+                   help="also save a screenshot of the first folder's first plan viewer (default: none)")
     return p
 
 
@@ -126,6 +142,17 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
     browser = not args.no_browser
     if browser and not CHROMIUM.exists():
         raise ParameterError("--no-browser", False, f"no {CHROMIUM}: apt-get install -y chromium, or pass --no-browser")
+    if not folders and not args.synthetic_sweep:
+        raise ParameterError("DIR", None, "give run folders or --synthetic-sweep")
+    for f in folders:
+        if not f.is_dir():
+            raise ParameterError("DIR", str(f), "is not a folder")
+    if args.screenshot:
+        from disk_cover.commands.common import check_out_file
+
+        if not browser:
+            raise ParameterError("--screenshot", args.screenshot, "needs the browser (drop --no-browser)")
+        check_out_file(args.screenshot, "--screenshot")
     if args.synthetic_sweep:
         from bench.harness.output import check_writable
         from bench.sweep_spec import load_spec
@@ -136,8 +163,6 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         n = len(load_spec(args.synthetic_sweep).tasks)
         folders.append(synthetic_sweep(args.synthetic_sweep, out))
         print(f"wrote {out}: a synthetic sweep of {n} tasks of {args.synthetic_sweep}")
-    if not folders:
-        raise ParameterError("DIR", None, "give run folders or --synthetic-sweep")
     load = os.getloadavg()
     print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores")
     for f in folders:
@@ -149,6 +174,9 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
                      f"{r['open_max_s']:.2f} s; page marks {r['marks']} ms); "
                      f"{r['foreign']} requests off file:/data:")
         print(line, flush=True)
+    if args.screenshot:
+        screenshot(folders[0] / "report.html", Path(args.screenshot))
+        print(f"wrote {args.screenshot}")
     return 0
 
 

@@ -191,6 +191,21 @@ def test_a_sweep_folder_gets_its_table_and_curves(report_run: Path, tmp_path: Pa
                                     for u in users]
 
 
+def test_an_older_sweep_csv_gets_the_spec_from_its_store(report_run: Path, tmp_path: Path) -> None:
+    import csv
+
+    from bench.harness.output import COLUMNS
+    from bench.report.load import sweep_rows
+
+    rows = sweep_folder(report_run, tmp_path)
+    with open(tmp_path / "results.csv", "w", newline="") as fh:  # the columns before the spec's
+        w = csv.DictWriter(fh, fieldnames=[*COLUMNS, "key"], extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    read = sweep_rows(tmp_path)
+    assert [(r["label"], r["seed"], r["family"]) for r in read] == [(r["label"], r["seed"], "hppp") for r in rows]
+
+
 def test_a_pareto_folder_gets_its_fronts(tmp_path: Path) -> None:
     rec = {"instance": "t", "mode": "strict", "min_stops": 3, "min_stops_status": "OPTIMAL",
            "points": [{"n_stops": 3, "length": 900.0, "energy_kj": 41.0, "mission_s": 80.0, "source": "milp"},
