@@ -67,7 +67,7 @@ def _radius_text(instance: Instance | None) -> str:
         return "instance not found: users and disks not drawn"
     if instance.user_radii is None:
         return f"{instance.n} users, disks of R = {float(instance.radii.max()):g} m"
-    return (f"{instance.n} users, radii {instance.radii.min():g}-{instance.radii.max():g} m: "
+    return (f"{instance.n} users, radii {instance.radii.min():.0f}-{instance.radii.max():.0f} m: "
             f"disks drawn at the largest")
 
 
@@ -97,7 +97,8 @@ def panel_layout(
     if beside:
         layout["xaxis2"] = {**axis, "domain": [0.52, 1], "anchor": "y2", "matches": "x"}
         layout["yaxis2"] = {**yaxis, "anchor": "x2", "matches": "y"}
-        heads = [_panel_title(BESIDE[0], rows.get(BESIDE[0])) + "<br>(and the others, in the legend)",
+        others = "<br>(and the others, in the legend)" if len(rows) > 2 else "<br>(the shortest trajectory)"
+        heads = [_panel_title(BESIDE[0], rows.get(BESIDE[0])) + others,
                  _panel_title(BESIDE[1], rows.get(BESIDE[1])) + "<br>(the paper's)"]
         layout["annotations"] = [
             {"text": h, "xref": "paper", "yref": "paper", "x": x, "y": 1.0, "yanchor": "bottom",
