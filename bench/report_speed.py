@@ -4,10 +4,8 @@ page takes to write and to open, and how large it is.
 For each run folder: the seconds of :func:`bench.report.write_report` (best of
 ``--repeat``), the page's size, and the seconds from navigation to the page's figures drawn
 (``window.report.ready``) in headless Chromium (Debian's ``/usr/bin/chromium`` through
-Playwright; median and max of ``--repeat`` fresh pages), the CPU seconds Chromium's
-processes spent meanwhile (from /proc: on a busy machine the wall time is shared, the CPU
-time is what the page costs), and the count of requests that were not file: or data: URLs
-(the page must make none). ``--synthetic-sweep SPEC`` first
+Playwright; median and max of ``--repeat`` fresh pages), with the page's own marks and
+the count of requests that were not file: or data: URLs (the page must make none). ``--synthetic-sweep SPEC`` first
 writes a sweep folder of the spec's tasks (``results.csv`` and its store) under ``--out``
 with made-up numbers (seeded), so a large sweep's page can be measured without running it:
 the page's work depends on the row count, not on the numbers. ``--synthetic-compare
@@ -106,64 +104,30 @@ def synthetic_compare(files: Sequence[str], out: Path) -> Path:
     return out
 
 
-def _cpu_seconds(tag: str) -> float:
-    """CPU seconds (user + system) so far of the processes whose command line holds ``tag``
-    and of all their descendants (Chromium's browser, zygotes, renderers, GPU process)."""
-    parent: dict[int, int] = {}
-    ticks: dict[int, int] = {}
-    roots = set()
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
-            cmd = (d / "cmdline").read_bytes()
-        except OSError:
-            continue
-        pid = int(d.name)
-        parent[pid], ticks[pid] = int(fields[1]), int(fields[11]) + int(fields[12])
-        if tag.encode() in cmd:
-            roots.add(pid)
-
-    def ours(pid: int) -> bool:
-        while pid > 1:
-            if pid in roots:
-                return True
-            pid = parent.get(pid, 0)
-        return False
-
-    return sum(t for pid, t in ticks.items() if ours(pid)) / os.sysconf("SC_CLK_TCK")
-
-
-def open_seconds(page_path: Path, repeat: int) -> tuple[list[float], list[float], int, list[dict[str, int]]]:
-    """Per fresh page: the seconds from navigation to window.report.ready, and the CPU
-    seconds Chromium's processes spent meanwhile (what a quiet machine's wall time would be
-    near, while a busy one shares its cores); the requests that were neither file: nor
-    data: URLs; the page's own marks (ms to table, unpacked, plotly, drawn)."""
-    import tempfile
-
+def open_seconds(page_path: Path, repeat: int) -> tuple[list[float], int, list[dict[str, int]]]:
+    """Per fresh page, the seconds from navigation to window.report.ready; the requests that
+    were neither file: nor data: URLs; the page's own marks (ms to table, unpacked, plotly,
+    drawn)."""
     from playwright.sync_api import sync_playwright
 
-    times, cpu, foreign, marks = [], [], 0, []
-    with tempfile.TemporaryDirectory(prefix="report-speed-") as profile, sync_playwright() as p:
-        context = p.chromium.launch_persistent_context(profile, executable_path=str(CHROMIUM), args=ARGS,
-                                                       viewport={"width": 1400, "height": 1000})
+    times, foreign, marks = [], 0, []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
         for _ in range(repeat):
-            page = context.new_page()
+            page = browser.new_page(viewport={"width": 1400, "height": 1000})
             urls: list[str] = []
             page.on("request", lambda r: urls.append(r.url))  # noqa: B023 (used before the next page)
-            c0, t0 = _cpu_seconds(profile), time.perf_counter()
+            t0 = time.perf_counter()
             page.goto(page_path.resolve().as_uri())
             page.wait_for_function("window.report && (window.report.ready || window.report.error)", timeout=120_000)
             times.append(time.perf_counter() - t0)
-            cpu.append(_cpu_seconds(profile) - c0)
             if page.evaluate("window.report.error"):
                 raise RuntimeError(f"{page_path}: {page.evaluate('window.report.error')}")
             foreign += sum(not u.startswith(("file://", "data:")) for u in urls)
             marks.append(page.evaluate("window.report.ms"))
             page.close()
-        context.close()
-    return times, cpu, foreign, marks
+        browser.close()
+    return times, foreign, marks
 
 
 def screenshot(page_path: Path, png: Path) -> None:
@@ -192,10 +156,10 @@ def measure(folder: Path, repeat: int, browser: bool) -> dict[str, Any]:
     run_ = read_run(folder)
     rec.update(rows=len(run_.rows), plans=len(run_.plans))
     if browser:
-        times, cpu, foreign, marks = open_seconds(path, repeat)
+        times, foreign, marks = open_seconds(path, repeat)
         best = marks[times.index(statistics.median_low(times))]
         rec.update(open_median_s=statistics.median(times), open_max_s=max(times), foreign=foreign,
-                   marks=best, cpu_median_s=statistics.median(cpu))
+                   marks=best)
     return rec
 
 
@@ -265,8 +229,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
                 f"(best of {args.repeat}); {r['bytes'] / 1e6:.2f} MB")
         if browser:
             line += (f"; opens in {r['open_median_s']:.2f} s (median of {args.repeat}, max "
-                     f"{r['open_max_s']:.2f} s; page marks {r['marks']} ms; Chromium CPU "
-                     f"{r['cpu_median_s']:.2f} s, median); "
+                     f"{r['open_max_s']:.2f} s; page marks {r['marks']} ms); "
                      f"{r['foreign']} requests off file:/data:")
         print(line, flush=True)
     if args.screenshot:
