@@ -180,9 +180,9 @@ def _instance_files(folder: Path, meta: dict[str, Any], plans: tuple[PlanView, .
 
 
 def _find(folder: Path, name: str) -> Path | None:
-    """An instance file named relative to the command's folder: tried from here, from the
-    run folder's parent and from the run folder."""
-    for base in (Path.cwd(), folder.parent, folder):
+    """An instance file named relative to the folder the command ran in: tried from here,
+    from the run folder and from its ancestors (a run in results/NAME of the project)."""
+    for base in (Path.cwd(), folder, *folder.resolve().parents):
         p = Path(name) if Path(name).is_absolute() else base / name
         if p.is_file():
             return p

@@ -10,6 +10,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from bench.harness.methods import METHODS
 from bench.report.fronts import front_figure
 from bench.report.load import Run
 from bench.report.sweep import sweep_figure
@@ -59,6 +60,7 @@ def _plans(run: Run, figures: Figures) -> str | None:
     if not run.plans:
         return None
     rows = {(r["instance"], r["mode"], r["method"]): r for r in run.rows}
+    order = {m: i for i, m in enumerate(METHODS)}
     by_instance: dict[str, dict[str, list[Any]]] = defaultdict(lambda: defaultdict(list))
     for p in run.plans:
         by_instance[p.instance][p.mode].append(p)
@@ -76,7 +78,7 @@ def _plans(run: Run, figures: Figures) -> str | None:
         head = f"{html.escape(name)}" + (f" ({inst.n} users)" if inst is not None else "")
         plots = []
         for mode in sorted(modes, key=lambda m: MODES.index(m) if m in MODES else 9):
-            plans = sorted(modes[mode], key=lambda p: p.method)
+            plans = sorted(modes[mode], key=lambda p: (order.get(p.method, len(order)), p.method))
             by_method = {p.method: rows.get((name, mode, p.method), {}) for p in plans}
             fig = plan_figure(name, mode, plans, inst, extras, by_method)
             plots.append(_plot(figures, f"plan-{n}-{mode}", fig))
