@@ -28,8 +28,9 @@ sweep that is stopped and started again does every task exactly once; a worker l
 mid-task has its task rerun by the scheduler, and the row is stored once, when it arrives.
 A task that raises is a failed row (status FAILED, its one-line error in ``note``); the
 sweep goes on. At the end of every run, an interrupted or resumed one too,
-``DIR/results.csv`` holds every row of the store, finished (``bench.compare``'s columns and
-``key``), and ``DIR/report.md`` with its figures summarises them (:mod:`bench.report`).
+``DIR/results.csv`` holds every row of the store, finished (``bench.compare``'s columns,
+``key`` and the task's spec), and ``DIR/report.md`` with its figures and the page ``DIR/report.html`` summarise
+them (:mod:`bench.report`; ``--no-report`` skips both).
 
 Exit status: 0; 1 when a row failed, did not verify, or reported fewer SPs than its proven
 bound (named on stderr); 2 for a bad spec or argument (one line); 130 on Ctrl-C.
@@ -54,7 +55,7 @@ from bench.compare import Row, Settings, evaluate_instance, guard
 from bench.harness.executor import dask_client, one_line, run_unordered
 from bench.harness.methods import METHODS
 from bench.harness.output import COLUMNS
-from bench.harness.store import Store
+from bench.harness.store import SPEC_COLUMNS, Store
 from bench.sweep_spec import MODES, Spec, Task, load_spec
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError
@@ -64,7 +65,7 @@ __all__ = ["FAILED", "finalize", "main", "run_sweep", "run_task", "write_results
 
 PROG = "python -m bench.sweep"
 FAILED = "FAILED"
-CSV_COLUMNS = [*COLUMNS, "key"]
+CSV_COLUMNS = [*COLUMNS, "key", *SPEC_COLUMNS]
 
 
 # ----------------------------------------------------------------------------- one task
@@ -167,7 +168,8 @@ def finalize(rows: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def write_results(rows: Sequence[Mapping[str, Any]], out: Path) -> Path:
-    """DIR/results.csv: every finished row, bench.compare's columns and the key."""
+    """DIR/results.csv: every finished row, bench.compare's columns, the key and the task's
+    spec (family, label, generator, params, seed, time limits)."""
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore")
     writer.writeheader()
@@ -266,13 +268,16 @@ def _progress_run(spec: Spec, client: Any, store: Store, args: Any) -> SweepCoun
 
 
 def finish(out: Path, *, report: bool = True) -> list[dict[str, Any]]:
-    """results.csv (and the report) from every row of the store."""
+    """results.csv (and the reports: report.md with its figures, report.html) from every row
+    of the store."""
     rows = finalize(Store(out / "store").rows())
     write_results(rows, out)
     if report and rows:
         from bench.report import write_report
+        from bench.report.sweep import write_markdown
 
-        write_report(rows, out)
+        write_markdown(rows, out)
+        write_report(out)
     return rows
 
 
@@ -294,6 +299,9 @@ def _parser() -> ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default results/sweep-<spec name>)")
     p.add_argument(
         "--resume", action="store_true", help="go on with the store in --out: skip its tasks"
+    )
+    p.add_argument(
+        "--no-report", action="store_true", help="skip report.md and report.html (default: write both)"
     )
     p.add_argument(
         "--retry-failed",
@@ -320,7 +328,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             counts = _progress_run(spec, client, store, args)
     except KeyboardInterrupt:
         interrupted = True
-    rows = finish(out)
+    rows = finish(out, report=not args.no_report)
     wall = time.perf_counter() - t0
     if interrupted:
         mine = len(store.keys() & {t.key for t in spec.tasks})
@@ -333,7 +341,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(
         f"{len(spec.tasks)} tasks: {counts.done} done, {counts.failed} failed, "
         f"{counts.skipped} already stored; {wall:.1f} s wall; wrote {out}/results.csv ({len(rows)} rows)"
-        + (f" and {out}/report.md" if rows else "")
+        + (f", {out}/report.md and report.html" if rows and not args.no_report else "")
     )
     bad = offenders([r for r in rows if r["key"] in {t.key for t in spec.tasks}])
     for line in bad:
