@@ -101,6 +101,7 @@ def _parser(prog: str) -> ArgumentParser:
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT}/)")
     p.add_argument("--no-figures", action="store_true", help="skip the per-instance figures")
     p.add_argument("--no-plans", action="store_true", help="do not write DIR/plans/")
+    p.add_argument("--no-report", action="store_true", help="do not write DIR/report.html (the interactive page)")
     p.add_argument("--seed", type=int, default=0, help="seed of the stochastic methods (default 0)")
     p.add_argument("--speed", type=float, default=None, metavar="M_PER_S",
                    help="mission speed, m/s (default: the model's maximum-range speed, 18.3 m/s)")
@@ -296,6 +297,10 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         print(f"{prog}: GUARD: {line}", file=sys.stderr)
     code = 1 if offenders or res.crashed else 0
     info.finish(out, code)
+    if not args.no_report and rows:
+        from bench.report import write_report
+
+        print(f"wrote {write_report(out)} (open it in a browser; it needs no network)")
     return code
 
 

@@ -86,7 +86,7 @@ def _lying_method(instance, *, d2d, seed, time_limit):  # type: ignore[no-untype
 def _args(files: list[Path], out: Path, method: str = "greedy") -> list[str]:
     return [
         "--instances", *map(str, files), "--methods", method, "--modes", "strict",
-        "--out", str(out), "--no-figures", "--quiet",
+        "--out", str(out), "--no-figures", "--quiet", "--no-report",
     ]  # fmt: skip
 
 
