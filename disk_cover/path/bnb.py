@@ -25,6 +25,23 @@ a node with g(u) >= (1 - 1e-7) * incumbent is pruned (a leaf). The search first 
 (best child first; branching there on whichever of the 3 farthest missed groups has the
 largest least child bound) to an incumbent, then goes best-first. Its proven bound is the least
 g(u) over the leaves, open ones included when the time or node limit cuts it short.
+
+Children without an SOCP (after the dive). A child sigma' inserts disk D at position i, that
+is into leg i of the parent's trajectory P_0..P_m (P_0 the origin). Two unit-ball vectors
+u' for sigma' are valid at once, so their g(u') bound every trajectory in the child's order:
+
+- the parent's duals with u_i repeated on both halves of the split leg (u = 0 on a new last
+  leg of an open path): then a' = 0 at D and every other a_j is unchanged, so g(u') is the
+  parent's bound exactly;
+- the leg directions of the parent's points with one point x of D inserted (x: the point of
+  D nearest the split leg P_i P_{i+1}, or nearest P_i on a new last leg): near the child's
+  optimum when it is the parent's trajectory plus a detour to D.
+
+A child gets the larger (its ``lower``) and goes into the queue unsolved; its SOCP is solved
+when it reaches the head of the queue (then it is re-queued with its exact bound, pruned, or
+feasible), and a child whose cheap bound already reaches the incumbent is pruned without an
+SOCP. Only solved nodes are expanded. The certificate is the same (sequence, u) per leaf:
+the checker evaluates g(u) whatever produced u.
 """
 
 from __future__ import annotations
@@ -38,7 +55,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from disk_cover.path.fixed_order import solve_fixed_order
+from disk_cover.path.fixed_order import point_sequence, solve_fixed_order
 from disk_cover.path.targets import Targets
 
 __all__ = ["Leaf", "SearchOutcome", "branch_and_bound", "polyline_distance"]
@@ -61,6 +78,13 @@ def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) ->
     return np.sqrt((ex * ex + ey * ey).min(axis=1))
 
 
+def _dual_values(c: NDArray[np.float64], r: NDArray[np.float64], u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """g(u) of each row: point sequences c (n, m + 1, 2), radii r (n, m + 1), duals u (n, m, 2)."""
+    z = np.zeros((u.shape[0], 1, 2))
+    a = np.concatenate([z, u], axis=1) - np.concatenate([u, z], axis=1)
+    return (a * c).sum(axis=(1, 2)) - (r * np.sqrt((a * a).sum(axis=2))).sum(axis=1)
+
+
 @dataclass(frozen=True)
 class Leaf:
     """A leaf of the tree: its disk sequence, its proven bound g(u) and the duals u."""
@@ -79,6 +103,7 @@ class _Node:
     duals: NDArray[np.float64]
     branch: int  # compact group to branch on, -1 when feasible
     candidates: NDArray[np.int64]  # missed groups, farthest first
+    solved: bool = True  # False: lower and duals are a child's cheap bound, no SOCP yet
 
 
 @dataclass
@@ -115,6 +140,7 @@ class _Search:
         self.leaves: list[Leaf] = []
         self.internal: list[tuple[tuple[int, ...], int]] = []
         self.socps = 0
+        self.cheap = 0  # children given the SOCP-free bound
         self.diving = True  # until the first dive ends
 
     def make(self, seq: tuple[int, ...]) -> _Node:
@@ -138,12 +164,75 @@ class _Search:
         s = node.sequence
         return [self.make(s[:i] + (int(d),) + s[i:]) for d in self.disks[g] for i in positions]
 
+    def cheap_insertions(self, node: _Node, g: int) -> list[_Node]:
+        """The children of ``node`` for group ``g`` with the two SOCP-free duals of the
+        module doc (unsolved nodes)."""
+        k = len(node.sequence)
+        positions = np.array([1] if (self.closed and k == 1) else range(k + 1), dtype=np.int64)
+        ix = np.array(node.sequence, dtype=np.int64)
+        o = self.t.origin.reshape(1, 2)
+        pc, pr = point_sequence(self.t.origin, self.t.centres[ix].reshape(-1, 2), self.t.radii[ix], self.closed)
+        pts = np.vstack([o, node.points, o] if self.closed else [o, node.points])
+        disks = self.disks[g]
+        nd, npos, m = disks.size, positions.size, pts.shape[0] - 1
+        pos = np.tile(positions, nd)  # child c: disk disks[c // npos] at pos[c]
+        dk = np.repeat(disks, npos)
+        cd, rd = self.t.centres[dk], self.t.radii[dk]
+        a = pts[pos]
+        has_b = pos < m
+        b = np.where(has_b[:, None], pts[np.minimum(pos + 1, m)], a)
+        ab = b - a
+        den = np.maximum((ab * ab).sum(axis=1), 1e-300)
+        tt = np.clip(((cd - a) * ab).sum(axis=1) / den, 0.0, 1.0)
+        near = a + tt[:, None] * ab
+        off = near - cd
+        dist = np.sqrt((off * off).sum(axis=1))
+        x = np.where((dist <= rd)[:, None], near, cd + off * (rd / np.maximum(dist, 1e-300))[:, None])
+        n = pos.size
+        # child point sequences: rows 0..pos are the parent's, then x, then the rest
+        idx = np.arange(m + 2)[None, :]
+        src = np.where(idx <= pos[:, None], idx, idx - 1)  # parent row of each child row
+        ins = idx == pos[:, None] + 1
+        cpts = np.where(ins[..., None], x[:, None, :], pts[src])
+        ccen = np.where(ins[..., None], cd[:, None, :], pc[src])
+        crad = np.where(ins, rd[:, None], pr[src])
+        legs = np.diff(cpts, axis=1)
+        ln = np.sqrt((legs * legs).sum(axis=2, keepdims=True))
+        u_det = np.where(ln > 0, legs / np.maximum(ln, 1e-300), 0.0)
+        lidx = np.arange(m + 1)[None, :]  # child leg j <- parent leg j (j <= pos), j - 1 after
+        usrc = np.where(lidx <= pos[:, None], lidx, lidx - 1)
+        u_par = np.vstack([node.duals, np.zeros((1, 2))])[np.minimum(usrc, m)]
+        best_u, best_v = u_par, _dual_values(ccen, crad, u_par)
+        v_det = _dual_values(ccen, crad, u_det)
+        take = v_det > best_v
+        best_u = np.where(take[:, None, None], u_det, best_u)
+        best_v = np.where(take, v_det, best_v)
+        s = node.sequence
+        empty = np.zeros(0, dtype=np.int64)
+        out = []
+        for c in range(n):
+            i = int(pos[c])
+            out.append(_Node(s[:i] + (int(dk[c]),) + s[i:], float(best_v[c]), math.inf,
+                             node.points, best_u[c], -1, empty, solved=False))
+        self.cheap += n
+        return out
+
+    def solve(self, node: _Node) -> _Node:
+        """The unsolved ``node`` with its SOCP (keeping the cheap bound if that is larger)."""
+        ev = self.make(node.sequence)
+        if node.lower > ev.lower:
+            ev.lower, ev.duals = node.lower, node.duals
+        return ev
+
     def children(self, node: _Node) -> list[_Node]:
         """The children of the farthest missed group; during the first dive, of
         the one of the ``strong`` farthest whose least child bound is largest (strong
         branching: a better first trajectory; node.branch is set to the group chosen)."""
+        if not self.diving:
+            node.branch = int(node.candidates[0])
+            return self.cheap_insertions(node, node.branch)
         best: list[_Node] = []
-        pool = node.candidates if self.diving else node.candidates[:1]
+        pool = node.candidates
         for g in pool.tolist():
             kids = self.insertions(node, int(g))
             if not best or min(c.lower for c in kids) > min(c.lower for c in best):
@@ -172,7 +261,7 @@ def branch_and_bound(
 
     def settle(node: _Node) -> bool:
         """Leaf it if feasible or pruned (True), else leave it open (False)."""
-        if node.branch < 0:
+        if node.solved and node.branch < 0:
             if node.length < s.best_length:
                 s.best_length, s.best_points = node.length, node.points
             s.leaf(node)
@@ -181,6 +270,11 @@ def branch_and_bound(
             s.leaf(node)
             return True
         return False
+
+    def push(node: _Node) -> None:
+        nonlocal tick
+        tick += 1
+        heapq.heappush(heap, (node.lower, tick, node))
 
     assert nxt is not None
     complete, over_time = True, False
@@ -195,10 +289,15 @@ def branch_and_bound(
             nxt = heapq.heappop(heap)[2]
         over_time = time_limit is not None and time.perf_counter() - start >= time_limit
         if over_time or (node_limit is not None and expanded >= node_limit):
-            tick += 1
-            heapq.heappush(heap, (nxt.lower, tick, nxt))
+            push(nxt)
             complete = False
             break
+        if not nxt.solved:  # its SOCP now; back to the queue with its exact bound
+            node = s.solve(nxt)
+            nxt = None
+            if not settle(node):
+                push(node)
+            continue
         node, nxt = nxt, None
         expanded += 1
         kids = [c for c in s.children(node) if not settle(c)]
@@ -208,14 +307,13 @@ def branch_and_bound(
             kids.sort(key=lambda c: c.lower)
             nxt = kids.pop(0)
         for c in kids:
-            tick += 1
-            heapq.heappush(heap, (c.lower, tick, c))
+            push(c)
     for _, _, c in heap:
         s.leaf(c)
     bound = min(leaf.lower for leaf in s.leaves)
     stats = {"nodes": expanded + len(s.leaves), "expanded": expanded, "socps": s.socps,
              "leaves": len(s.leaves), "open": len(heap), "targets": int(targets.size),
-             "runtime": time.perf_counter() - start, "stopped_by_time": bool(over_time)}
+             "cheap": s.cheap, "runtime": time.perf_counter() - start, "stopped_by_time": bool(over_time)}
     found = s.best_points is not None
     return SearchOutcome(bound, s.best_points if found else None,
                          s.best_length if found else None, complete, s.leaves, s.internal, stats)
