@@ -62,6 +62,9 @@ __all__ = ["Leaf", "SearchOutcome", "branch_and_bound", "polyline_distance"]
 
 #: Relative slack of pruning: a leaf's bound is within this of the incumbent.
 PRUNE_RTOL = 1e-7
+#: After the dive, branch on whichever of this many farthest missed groups has the largest
+#: least cheap child bound (SOCP-free, so strong branching costs no SOCP).
+CHEAP_STRONG = 1
 
 
 def polyline_distance(points: NDArray[np.float64], path: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -122,9 +125,11 @@ class SearchOutcome:
 class _Search:
     """The search state: targets, the tree so far, the incumbent."""
 
-    def __init__(self, t: Targets, targets: NDArray[np.int64], closed: bool, strong: int) -> None:
+    def __init__(self, t: Targets, targets: NDArray[np.int64], closed: bool, strong: int,
+                 cheap_strong: int) -> None:
         self.t = t
         self.strong = strong
+        self.cheap_strong = cheap_strong
         self.closed = closed
         self.targets = targets
         disks = t.disks_of()
@@ -154,7 +159,7 @@ class _Search:
         if self.targets.size:
             gex[self.targets] = -np.minimum.reduceat(excess, self.starts)
         missed = self.targets[-gex[self.targets] > self.tol]
-        cand = missed[np.argsort(gex[missed], kind="stable")[: self.strong]]
+        cand = missed[np.argsort(gex[missed], kind="stable")[: max(self.strong, self.cheap_strong)]]
         branch = int(cand[0]) if cand.size else -1
         return _Node(seq, fo.lower, fo.length, fo.points, fo.duals, branch, cand)
 
@@ -228,13 +233,11 @@ class _Search:
         """The children of the farthest missed group; during the first dive, of
         the one of the ``strong`` farthest whose least child bound is largest (strong
         branching: a better first trajectory; node.branch is set to the group chosen)."""
-        if not self.diving:
-            node.branch = int(node.candidates[0])
-            return self.cheap_insertions(node, node.branch)
         best: list[_Node] = []
-        pool = node.candidates
+        make = self.insertions if self.diving else self.cheap_insertions
+        pool = node.candidates[: self.strong if self.diving else self.cheap_strong]
         for g in pool.tolist():
-            kids = self.insertions(node, int(g))
+            kids = make(node, int(g))
             if not best or min(c.lower for c in kids) > min(c.lower for c in best):
                 best, node.branch = kids, int(g)
         return best
@@ -246,10 +249,11 @@ class _Search:
 def branch_and_bound(
     t: Targets, targets: NDArray[np.int64], *, closed: bool, time_limit: float | None = None,
     node_limit: int | None = None, upper: float | None = None, strong: int = 3,
+    cheap_strong: int = CHEAP_STRONG,
 ) -> SearchOutcome:
     """Search the visiting orders of the ``targets`` groups (see the module doc)."""
     start = time.perf_counter()
-    s = _Search(t, targets, closed, strong)
+    s = _Search(t, targets, closed, strong, cheap_strong)
     cap = math.inf if upper is None else float(upper)
     heap: list[tuple[float, int, _Node]] = []
     tick = 0

@@ -120,22 +120,27 @@ to the bound and the checks)."""
 
 
 def _branch_and_bound(
-    targets: Targets, length: float, *, closed: bool, deadline: float, nodes: int, late: float
+    targets: Targets, length: float, *, closed: bool, deadline: float, nodes: int, late: float,
+    fill: bool = False,
 ) -> ExactTrajectory | None:
     """The proven bound (and, when it finds one, a shorter trajectory) of the branch-and-bound
     over visiting orders, :func:`disk_cover.path.length_bounds.exact_trajectory`, started with
     the search's ``length`` as incumbent. Its bound is re-derived from its certificate by
     ``check_length_bound`` before it returns. None when ``nodes`` is 0. When the search used
     up the time limit, the bound still comes, from at most ``LATE_NODES`` nodes in at most
-    ``late`` seconds (at least the root's bound)."""
+    ``late`` seconds (at least the root's bound). With ``fill`` (``fill_time`` under a time
+    limit) the time left is the only cap while it is more than ``LATE_SECONDS``: the bound
+    improves with the time given."""
     if nodes == 0:
         return None
     left = deadline - time.monotonic()
     limit = None if math.isinf(left) else left if left > LATE_SECONDS else late
+    cap: int | None = nodes if left > 0 else min(nodes, LATE_NODES)
+    if fill and limit is not None and left > LATE_SECONDS:
+        cap = None
     return exact_trajectory(
         targets.origin, targets.centres, targets.radii, groups=targets.group, closed=closed,
-        time_limit=limit, node_limit=nodes if left > 0 else min(nodes, LATE_NODES),
-        upper=length,
+        time_limit=limit, node_limit=cap, upper=length,
     )  # fmt: skip
 
 
@@ -227,7 +232,8 @@ def shortest_trajectory(
     kicks: the budget of restarts (default: :func:`disk_cover.path.cetsp.search._budget`).
     bound_nodes: node budget of the branch-and-bound that proves the bound (0: no bound).
     fill_time: with a ``time_limit``, the search stops at ``FILL_SHARE`` of it (the rest is
-        left to the bound) and spends what its work budget leaves of that on further starts
+        left to the bound, which then runs until the time limit with no node cap, so the
+        bound improves with the time given) and spends what its work budget leaves of that on further starts
         (opt-in: the result then depends on the machine's speed; status TIME_LIMIT when the
         time ends the search). Not used by the coreset search (above ``coreset_above``).
     coreset_above: above this many users, search over a coreset grown by its violators
@@ -271,7 +277,8 @@ def shortest_trajectory(
     length = _checked(instance, points, service, d2d, closed)
     late = 0.0 if time_limit is None else LATE_SHARE * time_limit + LATE_SECONDS
     exact = _branch_and_bound(targets, length, closed=closed, deadline=deadline,
-                              nodes=bound_nodes, late=late)  # fmt: skip
+                              nodes=bound_nodes, late=late,
+                              fill=fill_time and time_limit is not None)  # fmt: skip
     bound, method = None, ""
     if exact is not None:
         if exact.points is not None and exact.length is not None and exact.length < length:
