@@ -21,9 +21,13 @@ reversal have the same length, and so do a sequence and its mirror; at k = 1 onl
 child with g appended is made (the other subtree is the mirror of this one, leaf by leaf).
 
 A node whose trajectory serves every target group is feasible (an upper bound) and a leaf;
-a node with g(u) >= (1 - 1e-7) * incumbent is pruned (a leaf). The search first dives
-(best child first; branching there on whichever of the 3 farthest missed groups has the
-largest least child bound) to an incumbent, then goes best-first. Its proven bound is the least
+a node with g(u) >= (1 - 1e-7) * incumbent is pruned (a leaf). Without ``upper`` the search
+first dives (best child first; branching there on whichever of the 3 farthest missed groups
+has the largest least child bound) to an incumbent, then goes best-first; with ``upper`` (a
+known trajectory's length) it goes best-first at once, so its bound rises from the first
+expansion (a dive's open siblings keep the bound near the root's until the dive ends: on
+concentricCircles2 under a load of 18 a 15 s search was still diving, bound 89.1 against
+132.0 after 200 best-first expansions). Its proven bound is the least
 g(u) over the leaves, open ones included when the time or node limit cuts it short.
 
 Children without an SOCP (after the dive). A child sigma' inserts disk D at position i, that
@@ -255,6 +259,7 @@ def branch_and_bound(
     start = time.perf_counter()
     s = _Search(t, targets, closed, strong, cheap_strong)
     cap = math.inf if upper is None else float(upper)
+    s.diving = upper is None  # with a known trajectory to prune with, best-first at once
     heap: list[tuple[float, int, _Node]] = []
     tick = 0
     expanded = 0

@@ -28,7 +28,8 @@ from numpy.typing import NDArray
 
 from disk_cover.path.targets import Targets
 
-__all__ = ["group_weights", "held_karp", "disjoint_disk_bound", "MAX_SUBSET"]
+__all__ = ["group_weights", "held_karp", "disjoint_disk_bound", "MAX_SUBSET", "one_tree", "one_tree_bound",
+           "one_tree_graph", "held_karp_one_tree"]
 
 MAX_SUBSET = 13
 POOL = 600
@@ -117,3 +118,122 @@ def disjoint_disk_bound(
             if val > best:
                 best, best_s = val, pool[sub]
     return best, np.sort(best_s).astype(np.int64)
+
+
+# --- The 1-tree (Held-Karp) bound over a larger subset ------------------------------------
+
+#: Subgradient steps of the 1-tree bound (a fixed count: the same instance, the same bound).
+ONE_TREE_STEPS = 100
+#: Largest subset the 1-tree bound runs on (an MST of it per step).
+ONE_TREE_MAX = 600
+
+
+def one_tree_graph(w0: NDArray[np.float64], w: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """The symmetric weight matrix of the cycle problem: node 0 the origin, 1..s the groups,
+    and when open a last node at weight 0 from everyone (a cycle through it is an open path
+    with any two ends, of which the paths from the origin are some)."""
+    s = w0.size
+    n = s + 1 + (0 if closed else 1)
+    g = np.zeros((n, n))
+    g[0, 1 : s + 1] = w0
+    g[1 : s + 1, 0] = w0
+    g[1 : s + 1, 1 : s + 1] = np.minimum(w, w.T)
+    np.fill_diagonal(g, 0.0)
+    return g
+
+
+def one_tree(g: NDArray[np.float64]) -> tuple[float, NDArray[np.int64]]:
+    """(cost, degrees) of the least 1-tree of the complete graph ``g``: a minimum spanning
+    tree of nodes 1..n-1 by Prim's rule (O(n^2), dense) plus the two cheapest edges of node 0."""
+    n = g.shape[0]
+    deg = np.zeros(n, dtype=np.int64)
+    key = g[1].copy()
+    parent = np.ones(n, dtype=np.int64)
+    key[:2] = np.inf
+    done = np.zeros(n, dtype=bool)
+    done[:2] = True
+    cost = 0.0
+    for _ in range(n - 2):
+        j = int(np.argmin(key))
+        cost += float(key[j])
+        deg[j] += 1
+        deg[parent[j]] += 1
+        done[j] = True
+        row = g[j]
+        closer = row < key
+        closer[done] = False
+        key[closer] = row[closer]
+        parent[closer] = j
+        key[j] = np.inf
+    two = np.argsort(g[0, 1:], kind="stable")[:2] + 1
+    cost += float(g[0, two].sum())
+    deg[0] += 2
+    deg[two] += 1
+    return cost, deg
+
+
+def held_karp_one_tree(
+    g: NDArray[np.float64], upper: float, steps: int = ONE_TREE_STEPS
+) -> tuple[float, NDArray[np.float64]]:
+    """(bound, penalties): the best of ``steps`` subgradient steps on the node penalties pi
+    of the 1-tree bound L(pi) = one_tree(g_ij + pi_i + pi_j) - 2 sum pi (Held & Karp 1970),
+    step lambda (upper - L) / ||d - 2||^2 with lambda halved after 10 steps without gain."""
+    n = g.shape[0]
+    pi = np.zeros(n)
+    best, best_pi = -np.inf, pi.copy()
+    lam, stall = 2.0, 0
+    for _ in range(steps):
+        cost, deg = one_tree(g + pi[:, None] + pi[None, :])
+        val = cost - 2.0 * float(pi.sum())
+        if val > best + 1e-12 * max(1.0, abs(val)):
+            best, best_pi, stall = val, pi.copy(), 0
+        else:
+            stall += 1
+            if stall >= 10:
+                lam, stall = lam / 2.0, 0
+        sub = (deg - 2).astype(np.float64)
+        norm = float(sub @ sub)
+        if norm == 0.0 or lam < 1e-6:
+            break
+        pi = pi + lam * max(upper - val, 1e-9 * max(1.0, upper)) / norm * sub
+    return float(best), best_pi
+
+
+def one_tree_subsets(t: Targets, groups: NDArray[np.int64]) -> list[NDArray[np.int64]]:
+    """Candidate subsets: the groups whose smallest disk is at most the median radius, and a
+    maximal set of pairwise disjoint groups taken smallest disk first (big disks that touch
+    many others make the gap weights 0 and weaken the bound), each at most ONE_TREE_MAX."""
+    disks = t.disks_of()
+    rmin = np.array([t.radii[disks[g]].min() for g in groups])
+    order = groups[np.argsort(rmin, kind="stable")]
+    half = np.sort(groups[rmin <= np.median(rmin)][:ONE_TREE_MAX])
+    chosen: list[int] = []
+    cc = np.zeros((0, 2))
+    cr = np.zeros(0)
+    for g in order.tolist():
+        c, r = t.centres[disks[g]], t.radii[disks[g]]
+        d = np.linalg.norm(c[:, None, :] - cc[None, :, :], axis=2) - r[:, None] - cr[None, :]
+        if (d > 0).all():
+            chosen.append(g)
+            cc, cr = np.vstack([cc, c]), np.concatenate([cr, r])
+            if len(chosen) >= ONE_TREE_MAX:
+                break
+    return [s for s in (half, np.sort(np.array(chosen, dtype=np.int64))) if s.size > MAX_SUBSET]
+
+
+def one_tree_bound(
+    t: Targets, groups: NDArray[np.int64], *, closed: bool, upper: float, share: float = 0.0
+) -> tuple[float, NDArray[np.int64], NDArray[np.float64]]:
+    """(bound, S, penalties) of the best 1-tree bound over :func:`one_tree_subsets`, ``upper``
+    the length of a known trajectory (the subgradient's target); a subset whose plain 1-tree
+    (pi = 0) is below ``share`` x ``upper`` is skipped (its gaps are mostly 0)."""
+    best: tuple[float, NDArray[np.int64], NDArray[np.float64]] = (0.0, groups[:0], np.zeros(0))
+    for sub in one_tree_subsets(t, groups):
+        w0, w = group_weights(t, sub)
+        g = one_tree_graph(w0, w, closed)
+        if one_tree(g)[0] < share * upper:
+            continue
+        val, pi = held_karp_one_tree(g, upper)
+        if val > best[0]:
+            best = (val, sub, pi)
+    return best

@@ -6,9 +6,12 @@ to w_0) that meets at least one disk of every target group (see
 its radius of some stop) and fly-by service (of some point of a leg) have the same optimum,
 since a stop can be added on a leg at no cost, so the bounds hold for both.
 
-``length_lower_bound``  the larger of two certified bounds:
+``length_lower_bound``  the largest of three certified bounds:
     ``disjoint-disks``    an exact path / tour over far-apart groups with gap weights
                           (:mod:`disk_cover.path.disjoint`), milliseconds;
+    ``one-tree``          the Held-Karp 1-tree bound over a larger subset with the same gap
+                          weights (:mod:`disk_cover.path.disjoint`), about a second, only
+                          where the gaps are large (small disks far apart);
     ``branch-and-bound``  the least leaf bound of a branch-and-bound over visiting orders
                           with fixed-order SOCPs (:mod:`disk_cover.path.bnb`), within the
                           time or node limit.
@@ -36,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from disk_cover.errors import InternalError, ParameterError
 from disk_cover.path.bnb import SearchOutcome, branch_and_bound
-from disk_cover.path.disjoint import disjoint_disk_bound
+from disk_cover.path.disjoint import disjoint_disk_bound, one_tree_bound
 from disk_cover.path.hover import hover_stops as stabbing_stops
 from disk_cover.path.length_check import check_length_bound
 from disk_cover.path.targets import Targets, as_targets, essential_groups
@@ -125,6 +128,24 @@ def _disjoint(t: Targets, ess: NDArray[np.int64], closed: bool, seed: int, stats
                        {**stats, "subset": int(subset.size)})
 
 
+#: The 1-tree bound is tried only when the plain 1-tree of a subset reaches this share of
+#: the known trajectory's length (elsewhere the gaps are mostly 0, as with the paper's radii).
+ONE_TREE_SHARE = 0.3
+
+
+def _one_tree(t: Targets, ess: NDArray[np.int64], closed: bool, upper: float | None,
+              stats: dict[str, Any]) -> LengthBound:
+    start = time.perf_counter()
+    if upper is None or upper <= 0:
+        return LengthBound(0.0, "trivial", {}, 0.0, stats)
+    value, subset, pi = one_tree_bound(t, ess, closed=closed, upper=upper, share=ONE_TREE_SHARE)
+    if subset.size == 0:
+        return LengthBound(0.0, "trivial", {}, time.perf_counter() - start, stats)
+    cert = {"subset": [int(t.labels[g]) for g in subset], "penalties": pi.tolist()}
+    return LengthBound(max(0.0, value), "one-tree", cert, time.perf_counter() - start,
+                       {**stats, "subset": int(subset.size)})
+
+
 def _verified(t: Targets, bound: LengthBound, groups: ArrayLike | None, closed: bool) -> LengthBound:
     check_length_bound(t.origin, t.centres, t.radii, bound, groups=groups, closed=closed)
     return bound
@@ -137,9 +158,10 @@ def length_lower_bound(
 ) -> LengthBound:
     """A proven lower bound on every covering trajectory's length, checked before return.
 
-    The disjoint-disk bound always; the branch-and-bound too unless both limits are 0, to
+    The disjoint-disk bound always; the 1-tree bound when ``upper`` is given (its
+    subgradient's target); the branch-and-bound too unless both limits are 0, to
     completion when no limit is given (which can take long beyond ~20 essential groups:
-    give ``time_limit`` or, for a deterministic cut, ``node_limit``). The larger is
+    give ``time_limit`` or, for a deterministic cut, ``node_limit``). The largest is
     returned, with its certificate; ``stats`` has both values. ``upper``: the length of
     a known covering trajectory, to prune with (the bound then stops near it).
     """
@@ -151,6 +173,10 @@ def length_lower_bound(
     disjoint = _verified(t, _disjoint(t, ess, closed, seed, stats), groups, closed)
     best = disjoint
     stats["disjoint_value"] = disjoint.value
+    ot = _verified(t, _one_tree(t, ess, closed, upper, stats), groups, closed)
+    stats["one_tree_value"] = ot.value
+    if ot.value > best.value:
+        best = ot
     if not (time_limit == 0 or node_limit == 0):
         out = branch_and_bound(t, ess, closed=closed, time_limit=time_limit, node_limit=node_limit,
                                upper=upper)
@@ -203,7 +229,9 @@ def exact_trajectory(
     closed: bool = False, time_limit: float | None = None, node_limit: int | None = None,
     upper: float | None = None,
 ) -> ExactTrajectory:
-    """The shortest covering trajectory by branch-and-bound, with its proven bound.
+    """The shortest covering trajectory by branch-and-bound, with its proven bound (the
+    larger of the tree's and, with ``upper``, the 1-tree bound's; the latter's time is
+    taken from ``time_limit``).
 
     ``upper``: the length of a known covering trajectory (a heuristic's), used to prune;
     when the search proves that nothing is shorter than it, ``points`` is None and the
@@ -214,9 +242,15 @@ def exact_trajectory(
     start = time.perf_counter()
     t = as_targets(origin, centres, radii, groups)
     ess = essential_groups(t)
+    ot = _verified(t, _one_tree(t, ess, closed, upper, {}), groups, closed)
+    if time_limit is not None:
+        time_limit = max(0.0, time_limit - ot.runtime)
     out = branch_and_bound(t, ess, closed=closed, time_limit=time_limit, node_limit=node_limit, upper=upper)
-    stats: dict[str, Any] = {"groups": t.n_groups, "essential": int(ess.size), **out.stats}
+    stats: dict[str, Any] = {"groups": t.n_groups, "essential": int(ess.size), **out.stats,
+                             "one_tree_value": ot.value, "one_tree_runtime": ot.runtime}
     lower = _verified(t, _tree_bound(t, out, time.perf_counter() - start, stats), groups, closed)
+    if ot.value > lower.value:
+        lower = LengthBound(ot.value, ot.method, ot.certificate, lower.runtime, {**stats, **ot.stats})
     if out.points is not None and not _serves_all(t, out.points, closed):
         raise InternalError("exact_trajectory: the trajectory misses a target group")
     if not out.complete:

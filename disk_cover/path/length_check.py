@@ -18,6 +18,16 @@ listed node is reached and no sequence repeats a group; then evaluate each leaf'
 weak-duality bound g(u) = sum_i (a_i . c_i - r_i ||a_i||), a_i = u_i - u_{i+1}, over the
 point sequence (origin, the leaf's disks, origin if closed) with the u rescaled into the
 unit ball. The value is max(0, the least leaf bound).
+
+``one-tree`` (certificate ``{"subset": [group labels], "penalties": [pi]}``): recompute the
+gap weights of the subset (all its disks at once), the cycle graph (node 0 the origin, then
+the subset's groups in the listed order, and for an open path a last node at weight 0 from
+every node), and the 1-tree of the penalised weights w_ij + pi_i + pi_j (a spanning tree of
+nodes 1.. by Prim's rule, plus the two cheapest edges at node 0); the value is its cost
+minus 2 sum pi. Valid for any pi: every covering trajectory meets the subset's groups in
+some order, crossing at least the gaps between consecutive ones (an open one is a cycle
+through the extra node at no cost), and every cycle through all nodes is a 1-tree in which
+each node has degree 2, so its penalised cost is its length plus 2 sum pi.
 """
 
 from __future__ import annotations
@@ -70,6 +80,46 @@ def _subset_optimum(w0: NDArray[np.float64], w: NDArray[np.float64], closed: boo
                     best[nm, k] = reach[k]
     end = best[(1 << s) - 1] + (w0 if closed else 0.0)
     return float(end.min())
+
+
+def _subset_graph(o: NDArray[np.float64], c: NDArray[np.float64], r: NDArray[np.float64],
+                  members: list[NDArray[np.int64]], closed: bool) -> NDArray[np.float64]:
+    owner = np.concatenate([np.full(mm.size, a, dtype=np.int64) for a, mm in enumerate(members)])
+    idx = np.concatenate(members)
+    cs, rs = c[idx], r[idx]
+    s = len(members)
+    gaps = np.sqrt(((cs[:, None, :] - cs[None, :, :]) ** 2).sum(axis=2)) - rs[:, None] - rs[None, :]
+    gaps = np.clip(gaps, 0.0, None)
+    per_row = np.full((s, idx.size), np.inf)  # least gap of each group to each disk
+    np.minimum.at(per_row, owner, gaps)
+    w = np.full((s, s), np.inf)
+    np.minimum.at(w.T, owner, per_row.T)  # w[a, b] = min over disks of b of per_row[a, .]
+    from_o = np.clip(np.sqrt(((cs - o) ** 2).sum(axis=1)) - rs, 0.0, None)
+    w0 = np.full(s, np.inf)
+    np.minimum.at(w0, owner, from_o)
+    n = s + (1 if closed else 2)
+    g = np.zeros((n, n))
+    g[0, 1 : s + 1] = w0
+    g[1 : s + 1, 0] = w0
+    g[1 : s + 1, 1 : s + 1] = w
+    np.fill_diagonal(g, 0.0)
+    return g
+
+
+def _least_one_tree(g: NDArray[np.float64]) -> float:
+    n = g.shape[0]
+    if n < 3:
+        raise InternalError("length bound: a 1-tree needs at least 3 nodes")
+    done = np.zeros(n, dtype=bool)
+    done[[0, 1]] = True
+    reach = np.where(done, np.inf, g[1])
+    total = 0.0
+    for _ in range(n - 2):
+        v = int(np.argmin(reach))
+        total += float(reach[v])
+        done[v] = True
+        reach = np.where(done, np.inf, np.minimum(reach, g[v]))
+    return total + float(np.sort(g[0, 1:])[:2].sum())
 
 
 def _dual_bound(pc: NDArray[np.float64], pr: NDArray[np.float64], u: NDArray[np.float64]) -> float:
@@ -143,6 +193,16 @@ def check_length_bound(
         value = _subset_optimum(w0, w, closed)
     elif bound.method == "branch-and-bound":
         value = _check_tree(o, c, r, g, cert, closed)
+    elif bound.method == "one-tree":
+        labels = [int(x) for x in cert["subset"]]
+        pi = np.asarray(cert["penalties"], dtype=np.float64).reshape(-1)
+        members = [np.flatnonzero(g == lab) for lab in labels]
+        if len(set(labels)) != len(labels) or any(mm.size == 0 for mm in members):
+            raise InternalError("length bound: the subset repeats a group or names a missing one")
+        graph = _subset_graph(o, c, r, members, closed)
+        if pi.shape != (graph.shape[0],) or not np.isfinite(pi).all():
+            raise InternalError(f"length bound: {pi.size} penalties for {graph.shape[0]} nodes")
+        value = max(0.0, _least_one_tree(graph + pi[:, None] + pi[None, :]) - 2.0 * float(pi.sum()))
     elif bound.method == "trivial":
         value = 0.0
     else:

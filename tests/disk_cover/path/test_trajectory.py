@@ -102,7 +102,11 @@ def test_checker_rejects_a_tour_that_misses_a_disk() -> None:
 def test_time_limit_and_parameters() -> None:
     inst = read_cetsp(DATA / "rat195rdmRad.txt")
     res = shortest_trajectory(inst, service="flyby", closed=True, time_limit=1e-3)
-    assert res.status is Status.TIME_LIMIT
+    # the time cut the search; the late bound (20 best-first nodes) may still prove the
+    # route it returned optimal (rat195rdmRad has 2 essential targets), else TIME_LIMIT
+    assert res.stats.get("stopped_by_time")
+    proven = res.bound is not None and res.bound >= res.length * (1 - 1e-9)
+    assert res.status is (Status.OPTIMAL if proven else Status.TIME_LIMIT)
     assert check_trajectory(inst, res.points, service="flyby", closed=True).ok
     with pytest.raises(ParameterError):
         shortest_trajectory(inst, service="walk")
