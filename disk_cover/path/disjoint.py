@@ -23,6 +23,9 @@ weights and the optimum.
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -173,16 +176,19 @@ def one_tree(g: NDArray[np.float64]) -> tuple[float, NDArray[np.int64]]:
 
 
 def held_karp_one_tree(
-    g: NDArray[np.float64], upper: float, steps: int = ONE_TREE_STEPS
+    g: NDArray[np.float64], upper: float, steps: int = ONE_TREE_STEPS, stop_at: float = math.inf
 ) -> tuple[float, NDArray[np.float64]]:
     """(bound, penalties): the best of ``steps`` subgradient steps on the node penalties pi
     of the 1-tree bound L(pi) = one_tree(g_ij + pi_i + pi_j) - 2 sum pi (Held & Karp 1970),
-    step lambda (upper - L) / ||d - 2||^2 with lambda halved after 10 steps without gain."""
+    step lambda (upper - L) / ||d - 2||^2 with lambda halved after 10 steps without gain;
+    fewer steps when ``time.perf_counter()`` passes ``stop_at`` (any pi gives a valid bound)."""
     n = g.shape[0]
     pi = np.zeros(n)
     best, best_pi = -np.inf, pi.copy()
     lam, stall = 2.0, 0
     for _ in range(steps):
+        if time.perf_counter() >= stop_at:
+            break
         cost, deg = one_tree(g + pi[:, None] + pi[None, :])
         val = cost - 2.0 * float(pi.sum())
         if val > best + 1e-12 * max(1.0, abs(val)):
@@ -222,7 +228,8 @@ def one_tree_subsets(t: Targets, groups: NDArray[np.int64]) -> list[NDArray[np.i
 
 
 def one_tree_bound(
-    t: Targets, groups: NDArray[np.int64], *, closed: bool, upper: float, share: float = 0.0
+    t: Targets, groups: NDArray[np.int64], *, closed: bool, upper: float, share: float = 0.0,
+    stop_at: float = math.inf,
 ) -> tuple[float, NDArray[np.int64], NDArray[np.float64]]:
     """(bound, S, penalties) of the best 1-tree bound over :func:`one_tree_subsets`, ``upper``
     the length of a known trajectory (the subgradient's target); a subset whose plain 1-tree
@@ -233,7 +240,7 @@ def one_tree_bound(
         g = one_tree_graph(w0, w, closed)
         if one_tree(g)[0] < share * upper:
             continue
-        val, pi = held_karp_one_tree(g, upper)
+        val, pi = held_karp_one_tree(g, upper, stop_at=stop_at)
         if val > best[0]:
             best = (val, sub, pi)
     return best

@@ -133,12 +133,18 @@ def _disjoint(t: Targets, ess: NDArray[np.int64], closed: bool, seed: int, stats
 ONE_TREE_SHARE = 0.3
 
 
+#: Under a time limit the 1-tree bound stops its steps after this share of it.
+ONE_TREE_TIME_SHARE = 0.25
+
+
 def _one_tree(t: Targets, ess: NDArray[np.int64], closed: bool, upper: float | None,
-              stats: dict[str, Any]) -> LengthBound:
+              stats: dict[str, Any], time_limit: float | None = None) -> LengthBound:
     start = time.perf_counter()
     if upper is None or upper <= 0:
         return LengthBound(0.0, "trivial", {}, 0.0, stats)
-    value, subset, pi = one_tree_bound(t, ess, closed=closed, upper=upper, share=ONE_TREE_SHARE)
+    stop_at = math.inf if time_limit is None else start + ONE_TREE_TIME_SHARE * time_limit
+    value, subset, pi = one_tree_bound(t, ess, closed=closed, upper=upper, share=ONE_TREE_SHARE,
+                                       stop_at=stop_at)
     if subset.size == 0:
         return LengthBound(0.0, "trivial", {}, time.perf_counter() - start, stats)
     cert = {"subset": [int(t.labels[g]) for g in subset], "penalties": pi.tolist()}
@@ -173,7 +179,7 @@ def length_lower_bound(
     disjoint = _verified(t, _disjoint(t, ess, closed, seed, stats), groups, closed)
     best = disjoint
     stats["disjoint_value"] = disjoint.value
-    ot = _verified(t, _one_tree(t, ess, closed, upper, stats), groups, closed)
+    ot = _verified(t, _one_tree(t, ess, closed, upper, stats, time_limit), groups, closed)
     stats["one_tree_value"] = ot.value
     if ot.value > best.value:
         best = ot
@@ -242,7 +248,7 @@ def exact_trajectory(
     start = time.perf_counter()
     t = as_targets(origin, centres, radii, groups)
     ess = essential_groups(t)
-    ot = _verified(t, _one_tree(t, ess, closed, upper, {}), groups, closed)
+    ot = _verified(t, _one_tree(t, ess, closed, upper, {}, time_limit), groups, closed)
     if time_limit is not None:
         time_limit = max(0.0, time_limit - ot.runtime)
     out = branch_and_bound(t, ess, closed=closed, time_limit=time_limit, node_limit=node_limit, upper=upper)

@@ -98,9 +98,10 @@ class TrajectoryResult:
         return self.length
 
 
-BOUND_NODES = 200
+BOUND_NODES = 500
 """Default node budget of the branch-and-bound that proves the bound (deterministic: the
-same instance gives the same bound; about 1-10 s per instance of ``data/``)."""
+same instance gives the same bound; best-first expansions of about 1.3-5 SOCPs each, so
+about 1-20 s per instance of ``data/``; was 200 when an expansion cost 5-9 SOCPs)."""
 LATE_NODES = 20
 """The node budget when the time limit is used up by the search: a bound is still proven."""
 LATE_SHARE = 0.05

@@ -241,3 +241,51 @@ def test_hover_stops_merge_groups_met_at_one_point() -> None:
     stops = hover_stops([0, 0], [[100.0, 0.0]], c, r)
     assert stops.shape[0] == 1
     assert (np.linalg.norm(c - stops[0], axis=1) <= r + 1e-6).all()
+
+
+def test_cheap_children_never_above_their_fixed_order_optimum() -> None:
+    from disk_cover.path import bnb
+    from disk_cover.path.fixed_order import solve_fixed_order
+    from disk_cover.path.length_check import _dual_bound
+
+    rng = np.random.default_rng(21)
+    for closed in (False, True):
+        c, r = rng.uniform(0, 100, (9, 2)), rng.uniform(2, 9, 9)
+        t = as_targets([50.0, 50.0], c, r)
+        s = bnb._Search(t, essential_groups(t), closed, 3, 1)
+        node = s.make((0, 4, 7))
+        for g in (2, 5):
+            kids = s.cheap_insertions(node, g)
+            assert len(kids) == 4  # one disk, k + 1 positions
+            for kid in kids:
+                assert not kid.solved and kid.lower >= node.lower - 1e-9 * node.lower
+                ix = list(kid.sequence)
+                opt = solve_fixed_order(t.origin, t.centres[ix], t.radii[ix], closed=closed).length
+                assert kid.lower <= opt * (1 + 1e-9)
+                # the checker's own g(u) of the cheap duals is the claimed value
+                pc = np.vstack([t.origin[None], t.centres[ix]] + ([t.origin[None]] if closed else []))
+                pr = np.concatenate([[0.0], t.radii[ix]] + ([[0.0]] if closed else []))
+                assert _dual_bound(pc, pr, kid.duals) == pytest.approx(kid.lower, rel=1e-9)
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_one_tree_bound_below_brute_force_and_rechecked(closed: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    from disk_cover.path import disjoint, length_bounds
+
+    monkeypatch.setattr(disjoint, "MAX_SUBSET", 2)  # let it run on a subset of 5
+    monkeypatch.setattr(length_bounds, "ONE_TREE_SHARE", 0.0)
+    rng = np.random.default_rng(4)
+    c, r = rng.uniform(0, 100, (5, 2)), rng.uniform(1, 4, 5)
+    opt = _Brute(np.zeros(2), 5, closed).best(c, r)
+    t = as_targets([0, 0], c, r)
+    b = length_bounds._one_tree(t, essential_groups(t), closed, opt, {})
+    assert b.method == "one-tree" and 0.5 * opt < b.value <= opt * (1 + 1e-9)
+    assert check_length_bound([0, 0], c, r, b, closed=closed) == pytest.approx(b.value, rel=1e-9)
+    with pytest.raises(InternalError, match="proves"):
+        check_length_bound([0, 0], c, r, _tampered(b, value=b.value * 1.01), closed=closed)
+    short = {**b.certificate, "penalties": b.certificate["penalties"][:-1]}
+    with pytest.raises(InternalError, match="penalties"):
+        check_length_bound([0, 0], c, r, _tampered(b, certificate=short), closed=closed)
+    # any penalties are valid: zero penalties give the plain 1-tree, never above the optimum
+    plain = {**b.certificate, "penalties": [0.0] * len(b.certificate["penalties"])}
+    assert check_length_bound([0, 0], c, r, _tampered(b, value=0.0, certificate=plain), closed=closed) <= b.value + 1e-9
