@@ -4,6 +4,7 @@
     python -m bench.length_bounds --instances data/paper-*.json --time-limit 10
     python -m bench.length_bounds --node-limit 400     # deterministic: the same tree on any machine
     python -m bench.length_bounds --instances ../shared/data/cetsp/bubbles1.txt --time-limit 30
+    python -m bench.length_bounds --node-limit 500 --upper --results docs/compare-5c6740a/results.csv
 
 Per instance and mode (a Markdown table on stdout): groups (users, or pairs and lone users
 in d2d), essential groups, the disjoint-disk bound, the branch-and-bound's status, bound and
@@ -22,6 +23,7 @@ wall clock on a shared machine (pessimistic).
 
 from __future__ import annotations
 
+import csv
 import glob
 import re
 import time
@@ -68,12 +70,22 @@ def read_cetsp_file(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.array(depot), a[:, :2], a[:, 3]
 
 
-def best_paths() -> dict[tuple[str, str], float]:
-    """The least path_length per (instance, mode) in bench.compare's results table."""
+def best_paths(results: Path = RESULTS) -> dict[tuple[str, str], float]:
+    """The least path_length per (instance, mode) in bench.compare's results table
+    (results.md, or results.csv at full precision)."""
     out: dict[tuple[str, str], float] = {}
-    if not RESULTS.exists():
+    if not results.exists():
         return out
-    lines = [ln for ln in RESULTS.read_text().splitlines() if ln.startswith("|")]
+    if results.suffix == ".csv":
+        with open(results, newline="", encoding="utf-8") as fh:
+            for rec in csv.DictReader(fh):
+                try:
+                    key, value = (rec["instance"], rec["mode"]), float(rec["path_length"])
+                except (KeyError, ValueError):
+                    continue
+                out[key] = min(out.get(key, np.inf), value)
+        return out
+    lines = [ln for ln in results.read_text().splitlines() if ln.startswith("|")]
     head = [h.strip() for h in lines[0].strip("|").split("|")]
     for ln in lines[2:]:
         cells = dict(zip(head, (c.strip() for c in ln.strip("|").split("|")), strict=False))
@@ -87,13 +99,13 @@ def best_paths() -> dict[tuple[str, str], float]:
 
 def measure(name: str, origin, centres, radii, groups, *, closed: bool, time_limit: float | None,
             node_limit: int | None, best: float | None, instance: Instance | None = None,
-            d2d: bool = False) -> dict[str, object]:
+            d2d: bool = False, upper: float | None = None) -> dict[str, object]:
     start = time.perf_counter()
     t = as_targets(origin, centres, radii, groups)
     ess = essential_groups(t)
     quick = length_lower_bound(origin, centres, radii, groups=groups, closed=closed, node_limit=0)
     res = exact_trajectory(origin, centres, radii, groups=groups, closed=closed,
-                           time_limit=time_limit, node_limit=node_limit)
+                           time_limit=time_limit, node_limit=node_limit, upper=upper)
     chosen = res.lower if res.bound >= quick.value else quick
     hover = None  # the hover stops checked by disk_cover.verify (data/ instances)
     if instance is not None and res.stops is not None:
@@ -138,10 +150,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--time-limit", type=float, default=None, help="branch-and-bound seconds per run")
     p.add_argument("--node-limit", type=int, default=None,
                    help="branch-and-bound node expansions per run (deterministic)")
+    p.add_argument("--results", default=str(RESULTS),
+                   help=f"bench.compare's results.md or results.csv, for the 'best' column (default {RESULTS})")
+    p.add_argument("--upper", action="store_true",
+                   help="give the branch-and-bound the best path as its incumbent, as shortest_trajectory "
+                        "does with its own length (default: no incumbent)")
     args = p.parse_args(argv)
     if args.time_limit is None and args.node_limit is None:
         args.time_limit = 20.0
-    best = best_paths()
+    best = best_paths(Path(args.results))
     print(f"limits per instance and mode: time {args.time_limit} s, expansions {args.node_limit}\n")
     lim = {"time_limit": args.time_limit, "node_limit": args.node_limit}
     print("| " + " | ".join(COLUMNS) + " |")
@@ -156,8 +173,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         inst = load_instance(path)
         for mode in ("strict", "d2d"):
             groups = trajectory_groups(inst, d2d=mode == "d2d")
+            known = best.get((stem, mode))
             rec = measure(stem, inst.origin, inst.users, inst.radii, groups, closed=False,
-                          best=best.get((stem, mode)), instance=inst, d2d=mode == "d2d", **lim)
+                          best=known, instance=inst, d2d=mode == "d2d",
+                          upper=known if args.upper else None, **lim)
             print(_row({**rec, "mode": mode}), flush=True)
     return 0
 
