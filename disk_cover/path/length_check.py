@@ -122,12 +122,13 @@ def _least_one_tree(g: NDArray[np.float64]) -> float:
     return total + float(np.sort(g[0, 1:])[:2].sum())
 
 
-def _dual_bound(pc: NDArray[np.float64], pr: NDArray[np.float64], u: NDArray[np.float64]) -> float:
-    norms = np.sqrt((u**2).sum(axis=1))
-    u = u / np.maximum(norms, 1.0)[:, None]
-    padded = np.vstack([np.zeros((1, 2)), u, np.zeros((1, 2))])  # u_0 = u_{m+1} = 0
-    a = -np.diff(padded, axis=0)  # a_i = u_i - u_{i+1}, i = 0..m
-    return float(np.einsum("ij,ij->", a, pc) - pr @ np.sqrt((a**2).sum(axis=1)))
+def _dual_bounds(pc: NDArray[np.float64], pr: NDArray[np.float64], u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """g(u) of each of k sequences: points pc (k, m + 1, 2), radii pr (k, m + 1), duals u
+    (k, m, 2), each u_i rescaled into the unit ball."""
+    u = u / np.maximum(np.sqrt((u**2).sum(axis=2)), 1.0)[..., None]
+    z = np.zeros((u.shape[0], 1, 2))
+    a = np.concatenate([z, u], axis=1) - np.concatenate([u, z], axis=1)  # a_i = u_i - u_{i+1}, u_0 = u_{m+1} = 0
+    return np.einsum("kij,kij->k", a, pc) - (pr * np.sqrt((a**2).sum(axis=2))).sum(axis=1)
 
 
 def _check_tree(o: NDArray[np.float64], c: NDArray[np.float64], r: NDArray[np.float64],
@@ -159,15 +160,25 @@ def _check_tree(o: NDArray[np.float64], c: NDArray[np.float64], r: NDArray[np.fl
             todo.extend(seq[:i] + (int(d),) + seq[i:] for d in members[g] for i in slots)
     if reached != set(internal) | set(leaves):
         raise InternalError("length bound: the certificate lists nodes outside the tree")
-    lowest = np.inf
+    by_size: dict[int, list[tuple[tuple[int, ...], NDArray[np.float64]]]] = {}
     for seq, u in leaves.items():
-        idx = list(seq)
-        pc = np.vstack([o[None, :], c[idx].reshape(-1, 2)] + ([o[None, :]] if closed else []))
-        tail = np.zeros(1 if closed else 0)
-        pr: NDArray[np.float64] = np.concatenate([np.zeros(1), r[idx], tail])
-        if u.shape != (pc.shape[0] - 1, 2):
-            raise InternalError(f"length bound: leaf {idx} has duals of shape {u.shape}")
-        lowest = min(lowest, _dual_bound(pc, pr, u))
+        by_size.setdefault(len(seq), []).append((seq, u))
+    lowest = np.inf
+    for size, group in by_size.items():  # all leaves of one length at once
+        npts = size + (2 if closed else 1)
+        if any(u.shape != (npts - 1, 2) for _, u in group):
+            bad = next(list(q) for q, u in group if u.shape != (npts - 1, 2))
+            raise InternalError(f"length bound: leaf {bad} has duals of the wrong shape")
+        idx = np.array([list(q) for q, _ in group], dtype=np.int64).reshape(len(group), size)
+        pc = np.empty((len(group), npts, 2))
+        pr = np.zeros((len(group), npts))
+        pc[:, 0] = o
+        pc[:, 1 : size + 1] = c[idx]
+        pr[:, 1 : size + 1] = r[idx]
+        if closed:
+            pc[:, -1] = o
+        vals = _dual_bounds(pc, pr, np.stack([u for _, u in group]))
+        lowest = min(lowest, float(vals.min()))
     return max(0.0, float(lowest))
 
 

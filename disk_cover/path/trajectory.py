@@ -118,6 +118,10 @@ overran the limit left the bound only its late nodes, 88 s against a 60 s limit)
 FILL_SHARE = 0.95
 """With ``fill_time``: the share of the time limit the search may fill (the rest is left
 to the bound and the checks)."""
+FILL_BOUND_SHARE = 0.85
+"""With ``fill_time``: the share of the time left after the search that the branch-and-bound
+may use (it has no node cap then); the rest is for re-checking its certificate, whose
+leaves grow with its time (on concentricCircles2, 15 s of search left 3 469 leaves)."""
 
 
 def _branch_and_bound(
@@ -138,7 +142,7 @@ def _branch_and_bound(
     limit = None if math.isinf(left) else left if left > LATE_SECONDS else late
     cap: int | None = nodes if left > 0 else min(nodes, LATE_NODES)
     if fill and limit is not None and left > LATE_SECONDS:
-        cap = None
+        cap, limit = None, FILL_BOUND_SHARE * left  # the rest: the certificate's check
     return exact_trajectory(
         targets.origin, targets.centres, targets.radii, groups=targets.group, closed=closed,
         time_limit=limit, node_limit=cap, upper=length,

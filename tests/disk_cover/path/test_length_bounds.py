@@ -246,7 +246,7 @@ def test_hover_stops_merge_groups_met_at_one_point() -> None:
 def test_cheap_children_never_above_their_fixed_order_optimum() -> None:
     from disk_cover.path import bnb
     from disk_cover.path.fixed_order import solve_fixed_order
-    from disk_cover.path.length_check import _dual_bound
+    from disk_cover.path.length_check import _dual_bounds
 
     rng = np.random.default_rng(21)
     for closed in (False, True):
@@ -265,7 +265,7 @@ def test_cheap_children_never_above_their_fixed_order_optimum() -> None:
                 # the checker's own g(u) of the cheap duals is the claimed value
                 pc = np.vstack([t.origin[None], t.centres[ix]] + ([t.origin[None]] if closed else []))
                 pr = np.concatenate([[0.0], t.radii[ix]] + ([[0.0]] if closed else []))
-                assert _dual_bound(pc, pr, kid.duals) == pytest.approx(kid.lower, rel=1e-9)
+                assert _dual_bounds(pc[None], pr[None], kid.duals[None])[0] == pytest.approx(kid.lower, rel=1e-9)
 
 
 @pytest.mark.parametrize("closed", [False, True])
