@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import csv
 import json
+import statistics
 import sys
 import time
 from collections.abc import Sequence
@@ -155,13 +156,22 @@ def _fmt(v: Any, key: str) -> str:
 
 
 def summary(rows: Sequence[dict[str, Any]]) -> str:
+    """The figures of the issue targets: gaps to the best-known lengths (mean, max, within
+    3 %), and of the proven bounds (proven optimal, median bound gap)."""
     gaps = [r["gap_to_best"] for r in rows if r["gap_to_best"] is not None]
+    bound_gaps = sorted(r["gap"] for r in rows if r["gap"] is not None)
+    proven = sum(r["status"] == "OPTIMAL" for r in rows)
+    median = statistics.median(bound_gaps) if bound_gaps else None
+    bounds = (
+        f"proven optimal {proven}/{len(rows)}, median bound gap "
+        + ("-" if median is None else f"{100 * median:.2f}%")
+    )
     if not gaps:
-        return "no row has a best-known length"
+        return f"no row has a best-known length; {bounds}"
     return (
         f"{len(gaps)} instances with a best-known length: mean gap {100 * sum(gaps) / len(gaps):+.2f}%, "
         f"max {100 * max(gaps):+.2f}%, within 3%: {sum(g <= 0.03 for g in gaps)}/{len(gaps)}; "
-        f"max runtime {max(r['runtime_s'] for r in rows):.1f} s"
+        f"{bounds}; max runtime {max(r['runtime_s'] for r in rows):.1f} s"
     )
 
 

@@ -26,6 +26,7 @@ def _tiny(tmp_path: Path) -> Path:
 def test_tour_kept_and_rechecked(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     f, out = _tiny(tmp_path), tmp_path / "out"
     assert main(["--instances", str(f), "--out", str(out)]) == 0
+    assert "proven optimal 1/1, median bound gap 0.00%" in capsys.readouterr().out
     tour_file = out / "tours" / "tri.json"
     tour = json.loads(tour_file.read_text())
     assert tour["format"] == TOUR_FORMAT and tour["depot"] == [0.0, 0.0] and tour["closed"]
