@@ -59,6 +59,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from disk_cover.geometry import segment_distances
 from disk_cover.path.fixed_order import point_sequence, solve_fixed_order
 from disk_cover.path.targets import Targets
 
@@ -190,10 +191,10 @@ class _Search:
         a = pts[pos]
         has_b = pos < m
         b = np.where(has_b[:, None], pts[np.minimum(pos + 1, m)], a)
-        ab = b - a
-        den = np.maximum((ab * ab).sum(axis=1), 1e-300)
-        tt = np.clip(((cd - a) * ab).sum(axis=1) / den, 0.0, 1.0)
-        near = a + tt[:, None] * ab
+        # the point of each split leg nearest the new disk's centre (the geometry kernel's
+        # parameter t; the legs x children matrix is small: its diagonal is what is used)
+        tt = np.diagonal(segment_distances(cd, a, b)[1])
+        near = a + tt[:, None] * (b - a)
         off = near - cd
         dist = np.sqrt((off * off).sum(axis=1))
         x = np.where((dist <= rd)[:, None], near, cd + off * (rd / np.maximum(dist, 1e-300))[:, None])
