@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bench.cetsp import best_known
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import InstanceError
 from disk_cover.instance.model import Instance, load_instance
@@ -153,12 +154,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--results", default=str(RESULTS),
                    help=f"bench.compare's results.md or results.csv, for the 'best' column (default {RESULTS})")
     p.add_argument("--upper", action="store_true",
-                   help="give the branch-and-bound the best path as its incumbent, as shortest_trajectory "
-                        "does with its own length (default: no incumbent)")
+                   help="give the branch-and-bound the best path (CETSP files: the published "
+                        "best-known length) as its incumbent, as shortest_trajectory does with its "
+                        "own length (default: no incumbent)")
     args = p.parse_args(argv)
     if args.time_limit is None and args.node_limit is None:
         args.time_limit = 20.0
     best = best_paths(Path(args.results))
+    cetsp_best = best_known()  # Mennell's sets: the published best-known tour lengths
     print(f"limits per instance and mode: time {args.time_limit} s, expansions {args.node_limit}\n")
     lim = {"time_limit": args.time_limit, "node_limit": args.node_limit}
     print("| " + " | ".join(COLUMNS) + " |")
@@ -167,7 +170,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         stem = Path(path).stem
         if path.endswith(".txt"):
             o, c, r = read_cetsp_file(path)
-            rec = measure(stem, o, c, r, None, closed=True, best=None, **lim)
+            known = cetsp_best.get(stem) if args.upper else None
+            rec = measure(stem, o, c, r, None, closed=True, best=known, upper=known, **lim)
             print(_row({**rec, "mode": "closed"}, digits=2), flush=True)
             continue
         inst = load_instance(path)
