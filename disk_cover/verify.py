@@ -8,11 +8,16 @@ User n is *covered* by the stops when some stop lies within its radius r_n:
 which, since only the nearest stop can be the minimum, is decided by one nearest-neighbour
 query per user. In d2d mode a user that is not covered but whose D2D partner is covered is
 *served through its partner* (the paper's strategy 1, Fig. 2).
+
+On an instance with no-fly zones (``Instance.no_fly``) a stop inside a zone serves nobody
+(the UAV may not hover there) and is listed in ``Coverage.in_zone``; the test is
+:func:`disk_cover.verify_zones.points_in_zones` (numpy, no shared code either). The legs
+between stops are checked apart, by :func:`disk_cover.verify_zones.check_legs`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -38,6 +43,8 @@ class Coverage:
     nearest: (n,) int, index of each user's nearest stop (-1 when there are no stops).
     distance: (n,) float, distance to it (inf when there are no stops).
     d2d: the mode checked.
+    in_zone: (j,) int, indices of stops inside a no-fly zone (they serve nobody); empty
+        without zones.
     """
 
     covered: NDArray[np.bool_]
@@ -46,6 +53,7 @@ class Coverage:
     nearest: NDArray[np.int64]
     distance: NDArray[np.float64]
     d2d: bool
+    in_zone: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @property
     def served(self) -> NDArray[np.bool_]:
@@ -53,8 +61,9 @@ class Coverage:
 
     @property
     def all_served(self) -> bool:
-        """True when every user is served in the mode checked."""
-        return self.unserved.size == 0
+        """True when every user is served in the mode checked (and no stop lies inside a
+        no-fly zone)."""
+        return self.unserved.size == 0 and self.in_zone.size == 0
 
     @property
     def n_covered(self) -> int:
@@ -109,6 +118,12 @@ def verify(
         raise ParameterError("tol", tol, "must be a finite number >= 0")
     pts = as_stops(stops)
     n = instance.n
+    in_zone = np.zeros(0, dtype=np.int64)
+    if instance.no_fly and pts.shape[0]:
+        from disk_cover.verify_zones import points_in_zones
+
+        in_zone = np.flatnonzero(points_in_zones(instance, pts) >= 0).astype(np.int64)
+        pts = np.delete(pts, in_zone, axis=0)  # they serve nobody
     if pts.shape[0] == 0:
         nearest = np.full(n, -1, dtype=np.int64)
         distance = np.full(n, np.inf)
@@ -116,6 +131,8 @@ def verify(
     else:
         distance, idx = cKDTree(pts).query(instance.users, k=1)
         nearest = np.asarray(idx, dtype=np.int64)
+        if in_zone.size:  # back to the caller's stop indices
+            nearest = np.delete(np.arange(pts.shape[0] + in_zone.size), in_zone)[nearest]
         distance = np.asarray(distance, dtype=np.float64)
         covered = distance <= instance.radii + tol
     via = np.zeros(n, dtype=bool)
@@ -124,6 +141,6 @@ def verify(
         has = partner >= 0
         via[has] = ~covered[has] & covered[partner[has]]
     unserved = np.nonzero(~(covered | via))[0].astype(np.int64)
-    for arr in (covered, via, unserved, nearest, distance):
+    for arr in (covered, via, unserved, nearest, distance, in_zone):
         arr.setflags(write=False)
-    return Coverage(covered, via, unserved, nearest, distance, bool(d2d))
+    return Coverage(covered, via, unserved, nearest, distance, bool(d2d), in_zone)

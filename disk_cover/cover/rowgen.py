@@ -74,10 +74,23 @@ class RowGeneration:
         self.instance, self.opts, self.budget = instance, options, budget
         self.users = np.asarray(instance.users)
         self.radii = np.asarray(instance.radii)
+        # a fixed pool of candidates: the grid, or with no-fly zones the exact family over
+        # the allowed plane (disk_cover.geo.zones.allowed_candidates); None: each round's own
         self.grid = None
+        self.zoned = bool(instance.no_fly)
         if options.candidates == "grid":
             assert options.grid_spacing is not None
             self.grid = grid_candidates(instance, options.grid_spacing)
+        if self.zoned:
+            from disk_cover.geo.zones import allowed_candidates, check_servable, zones_of
+
+            zones = zones_of(instance)
+            assert zones is not None
+            if self.grid is not None:
+                self.grid = self.grid[~zones.inside(self.grid)]
+            else:
+                check_servable(instance, zones, d2d=options.d2d)
+                self.grid = allowed_candidates(instance, zones)
         self.unit_of, self.n_units = units(instance, options.d2d)
         try:
             self.n_user_components, _ = user_components(instance, d2d=options.d2d)
@@ -89,6 +102,7 @@ class RowGeneration:
         # upper bounds by local search: exact candidates and equal radii only
         self.searching = (
             options.candidates == "exact" and options.row_generation and float(np.ptp(self.radii)) == 0.0
+            and not self.zoned  # the plane searches move stops anywhere, zones included
         )
         budget.keep(SEARCH_SHARE if self.searching else 0.0)
         self.upper = UpperSearch(instance, options.d2d, self.grid, budget)
@@ -150,7 +164,8 @@ class RowGeneration:
 
     def build_round(self) -> RoundModel:
         o = self.opts
-        return build_round(self.instance, self.unit_of, self.n_units, self.state.subset, o.candidates, self.grid, o.reduce)
+        family = "grid" if self.grid is not None else o.candidates  # a pool: coverage of its points
+        return build_round(self.instance, self.unit_of, self.n_units, self.state.subset, family, self.grid, o.reduce)
 
     def repairs(self) -> bool:
         """When the last optimum meets the bound: serve the grown subset with as many stops by

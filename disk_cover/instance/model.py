@@ -4,7 +4,8 @@ An instance is a JSON object, in metres:
 
     {"schema": 1, "name": str, "users": [[x, y], ...], "radius": R, "altitude": H,
      "origin": [x, y], "region": [xmin, ymin, xmax, ymax], "pairs": [[i, j], ...],
-     "radii": [r_0, ...], "channel": {...}}
+     "radii": [r_0, ...], "channel": {...}, "crs": "EPSG:...",
+     "no_fly": [[[[x, y], ...], ...], ...]}
 
 Required: ``schema`` (1), ``users`` (at least one), and ``radius`` or ``channel`` (R_C* then
 follows from eq. (4), see :mod:`disk_cover.instance.channel`) or ``radii``. Defaults: ``name`` the file
@@ -12,6 +13,11 @@ stem (or ``""``), ``altitude`` 100, ``origin`` [0, 0], ``region`` the bounding b
 and the origin (the paper's area S of eq. (9) is the region's area), no ``pairs``. ``pairs``
 are D2D pairs, indices into ``users``, each user in at most one pair. ``radii`` gives every
 user a coverage radius of its own (a per-user SNR threshold) and overrides ``radius``.
+Optional, for field missions (:mod:`disk_cover.geo`): ``crs``, the coordinate reference
+system the metres are in (a pyproj string such as ``"EPSG:32633"``), and ``no_fly``, the
+no-fly zones: polygons, each a list of closed rings (exterior first, then holes) of [x, y]
+points, as GeoJSON writes them; no stop may lie inside one and no leg may cross one
+(:mod:`disk_cover.geo.zones`).
 Duplicate users are legal. The JSON Schema is shipped as ``instance.schema.json``.
 
 Choice (documented in the README): the default region also contains the origin, so that an
@@ -43,6 +49,9 @@ from disk_cover.instance.validate import (
     point_list,
     radii_list,
     region_array,
+    crs_string,
+    zone_list,
+    zones_tuple,
     user_array,
     user_radii_array,
     vector,
@@ -64,6 +73,8 @@ _KEYS = (
     "pairs",
     "radii",
     "channel",
+    "crs",
+    "no_fly",
 )
 
 
@@ -85,6 +96,13 @@ def _check_header(source: str, data: Any) -> None:
         )
 
 
+def _same_zones(a: tuple[tuple[NDArray[np.float64], ...], ...], b: tuple[tuple[NDArray[np.float64], ...], ...]) -> bool:
+    return len(a) == len(b) and all(
+        len(za) == len(zb) and all(np.array_equal(ra, rb) for ra, rb in zip(za, zb, strict=True))
+        for za, zb in zip(a, b, strict=True)
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class Instance:
     """A validated instance: frozen, numpy arrays, metres.
@@ -100,6 +118,9 @@ class Instance:
     pairs: (p, 2) int array of D2D pairs.
     user_radii: (n,) per-user radii as given, or None.
     channel: the channel parameters as given, or None.
+    crs: the coordinate reference system of the metres (a pyproj string), or None.
+    no_fly: the no-fly zones, each a tuple of closed rings ((k, 2) arrays, exterior first);
+        () for none.
     name: a label.
 
     Use :attr:`radii` for the radius that applies to each user.
@@ -113,6 +134,8 @@ class Instance:
     pairs: NDArray[np.int64] = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
     user_radii: NDArray[np.float64] | None = None
     channel: dict[str, float] | None = None
+    crs: str | None = None
+    no_fly: tuple[tuple[NDArray[np.float64], ...], ...] = ()
     name: str = ""
     source: str = field(default="<Instance>", compare=False, repr=False)
 
@@ -139,6 +162,8 @@ class Instance:
             raise InstanceError(src, "radius", None, "missing: give radius, channel or radii")
         pairs = pairs_array(src, self.pairs, n)
         region = region_array(src, self.region, users, origin)
+        crs = None if self.crs is None else crs_string(src, self.crs)
+        no_fly = zones_tuple(src, self.no_fly, origin) if len(self.no_fly) else ()
         set_ = object.__setattr__
         for name, arr in (
             ("users", users),
@@ -152,6 +177,8 @@ class Instance:
         set_(self, "altitude", altitude)
         set_(self, "radius", radius)
         set_(self, "channel", channel)
+        set_(self, "crs", crs)
+        set_(self, "no_fly", no_fly)
         set_(self, "name", str(self.name))
 
     # ----------------------------------------------------------------- derived
@@ -215,6 +242,7 @@ class Instance:
         pairs = pair_list(source, data.get("pairs", []))
         radii = radii_list(source, data["radii"], users.shape[0]) if "radii" in data else None
         channel = data.get("channel")
+        no_fly = zone_list(source, data["no_fly"]) if "no_fly" in data else ()
         return cls(
             users=users,
             radius=radius,
@@ -224,6 +252,8 @@ class Instance:
             pairs=pairs,
             user_radii=radii,
             channel=channel,
+            crs=data.get("crs"),
+            no_fly=no_fly,
             name=nm,
             source=source,
         )
@@ -248,6 +278,10 @@ class Instance:
             out["radii"] = self.user_radii.tolist()
         if self.channel is not None:
             out["channel"] = dict(self.channel)
+        if self.crs is not None:
+            out["crs"] = self.crs
+        if self.no_fly:
+            out["no_fly"] = [[ring.tolist() for ring in zone] for zone in self.no_fly]
         return out
 
     def __eq__(self, other: object) -> bool:
@@ -257,7 +291,10 @@ class Instance:
             if not f.compare:
                 continue
             a, b = getattr(self, f.name), getattr(other, f.name)
-            if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+            if f.name == "no_fly":
+                if not _same_zones(a, b):
+                    return False
+            elif isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
                 if a is None or b is None or a.shape != b.shape or not np.array_equal(a, b):
                     return False
             elif a != b:

@@ -15,7 +15,12 @@ from disk_cover.errors import InstanceError
 __all__ = [
     "is_number", "plain", "number", "point_list", "vector", "user_array", "origin_array",
     "user_radii_array", "pairs_array", "region_array", "pair_list", "radii_list",
+    "crs_string", "zone_list", "zones_tuple", "ZONE_TOL",
 ]
+
+ZONE_TOL = 1e-6
+"""Metres: a point is inside a no-fly zone when it lies deeper than this in its interior
+(points computed on a zone's edge may sit a rounding error inside)."""
 
 
 def is_number(value: Any) -> bool:
@@ -190,3 +195,75 @@ def radii_list(source: str, raw: Any, n: int) -> NDArray[np.float64]:
         if not is_number(v):
             raise InstanceError(source, f"radii[{i}]", v, "must be a number")
     return np.array(raw, dtype=np.float64)
+
+
+# ------------------------------------------------------------- field missions (optional)
+def crs_string(src: str, value: Any) -> str:
+    """``crs``: a coordinate reference system pyproj knows, projected, in metres."""
+    from pyproj import CRS
+    from pyproj.exceptions import CRSError
+
+    if not isinstance(value, str) or not value:
+        raise InstanceError(src, "crs", value, "must be a CRS string such as 'EPSG:32633'")
+    try:
+        crs = CRS.from_user_input(value)
+    except CRSError:
+        raise InstanceError(src, "crs", value, "unknown coordinate reference system") from None
+    units = {axis.unit_name for axis in crs.axis_info}
+    if not crs.is_projected or units != {"metre"}:
+        raise InstanceError(src, "crs", value, "must be a projected CRS in metres")
+    return value
+
+
+def zone_list(source: str, raw: Any) -> tuple[tuple[NDArray[np.float64], ...], ...]:
+    """The JSON ``no_fly``: a list of polygons, each a list of rings of [x, y] lists."""
+    if not isinstance(raw, list):
+        raise InstanceError(source, "no_fly", raw, "must be a list of polygons (lists of rings)")
+    zones = []
+    for k, poly in enumerate(raw):
+        if not isinstance(poly, list) or not poly:
+            raise InstanceError(source, f"no_fly[{k}]", poly, "must be a non-empty list of rings")
+        zones.append(tuple(point_list(source, f"no_fly[{k}][{r}]", ring, 2) for r, ring in enumerate(poly)))
+    return tuple(zones)
+
+
+def zones_tuple(src: str, value: Any, origin: NDArray[np.float64]) -> tuple[tuple[NDArray[np.float64], ...], ...]:
+    """No-fly zones as read-only arrays: each a polygon of closed rings (at least 4 points,
+    first == last, exterior first), valid (no self-intersection, holes inside), not
+    holding the origin, and pairwise disjoint (overlapping zones are to be merged first, as
+    :func:`disk_cover.geo.read_geojson` does: then "inside a zone" and "inside their union"
+    are the same)."""
+    import shapely
+    from shapely.validation import explain_validity
+
+    zones: list[tuple[NDArray[np.float64], ...]] = []
+    shapes: list[shapely.Polygon] = []
+    for k, poly in enumerate(value):
+        rings = []
+        for r, ring in enumerate(poly):
+            arr = np.asarray(ring, dtype=np.float64)
+            name = f"no_fly[{k}][{r}]"
+            if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 4:
+                raise InstanceError(src, name, ring, "a ring must be at least 4 [x, y] points")
+            if not np.isfinite(arr).all():
+                raise InstanceError(src, name, arr.tolist(), "must be finite")
+            if not np.array_equal(arr[0], arr[-1]):
+                raise InstanceError(src, name, [arr[0].tolist(), arr[-1].tolist()], "a ring must be closed (first point == last)")
+            arr = arr.copy()
+            arr.setflags(write=False)
+            rings.append(arr)
+        if not rings:
+            raise InstanceError(src, f"no_fly[{k}]", [], "must hold at least its exterior ring")
+        shape = shapely.Polygon(rings[0], rings[1:])
+        if not shape.is_valid:
+            raise InstanceError(src, f"no_fly[{k}]", rings[0][:3].tolist(), f"invalid polygon: {explain_validity(shape)}")
+        if shape.area <= 0:
+            raise InstanceError(src, f"no_fly[{k}]", rings[0][:3].tolist(), "a zone must have a positive area")
+        if shape.buffer(-ZONE_TOL).contains(shapely.Point(origin)):
+            raise InstanceError(src, "origin", origin.tolist(), f"inside no_fly[{k}]")
+        for j, other in enumerate(shapes):
+            if not shape.disjoint(other):
+                raise InstanceError(src, f"no_fly[{k}]", rings[0][:3].tolist(), f"meets no_fly[{j}]; zones must be disjoint (merge them)")
+        shapes.append(shape)
+        zones.append(tuple(rings))
+    return tuple(zones)

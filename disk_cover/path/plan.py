@@ -19,6 +19,11 @@ exact    a proven optimal path: a MILP on HiGHS (edge variables of the complete 
 
 ``closed=True`` asks for a tour back to the origin instead.
 
+``legs=`` (a :class:`disk_cover.geo.legs.Legs` over the origin and the stops) replaces the
+straight-line distances by the flight distances around no-fly zones; every method then
+works on that matrix (exact: the proven shortest order for the zone-avoiding metric) and
+the length is the flown length with the detours, whose polyline ``legs.route(order)`` gives.
+
 ``time_limit=None`` (the default) means no time limit, as everywhere in the toolkit: the
 answer then depends only on the inputs (nearest and ortools run their fixed budgets, exact
 runs until the proof). A number of seconds is an extra cap; when it binds, the answer
@@ -36,19 +41,23 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.distance import cdist
 
 from disk_cover.errors import ParameterError
-from disk_cover.geometry import nearest_order, path_length
+from disk_cover.geometry import nearest_order, nearest_order_matrix, order_cost, path_length
 from disk_cover.params import check_time_limit
 from disk_cover.path.exact import solve_exact
 from disk_cover.path.ortools import solve_ortools
 from disk_cover.result import LengthResult
 from disk_cover.status import Status
 from disk_cover.verify import as_stops
+
+if TYPE_CHECKING:
+    from disk_cover.geo.legs import Legs
 
 __all__ = ["PathResult", "plan_path", "path_length", "METHODS"]
 
@@ -106,6 +115,7 @@ def plan_path(
     method: str = "ortools",
     closed: bool = False,
     time_limit: float | None = None,
+    legs: Legs | None = None,
 ) -> PathResult:
     """Plan the UAV's path from ``origin`` through every stop once.
 
@@ -118,6 +128,8 @@ def plan_path(
     time_limit: None (default): no time limit, the answer depends only on the inputs
         (see the module docstring). Seconds: an extra cap that makes the answer
         timing-dependent when it binds (status TIME_LIMIT); ignored by nearest.
+    legs: flight distances around no-fly zones (:class:`disk_cover.geo.legs.Legs` built on
+        the origin followed by the stops); None: straight legs.
 
     Returns a :class:`PathResult`; no stops give order [] and length 0.
     Raises ParameterError for an unknown method, a time limit <= 0 or non-finite
@@ -133,14 +145,20 @@ def plan_path(
     closed = bool(closed)
     m = s.shape[0]
     t0 = time.perf_counter()
-    order = nearest_order(o, s)
+    pts = np.vstack([o, s])
+    if legs is not None and not (legs.points.shape == pts.shape and np.array_equal(legs.points, pts)):
+        raise ParameterError("legs", legs.points.shape, "must be built on the origin followed by the stops")
+    dist = None if legs is None else legs.matrix()
+    order = nearest_order(o, s) if dist is None else nearest_order_matrix(dist)
     status, bound = Status.FEASIBLE, None
     stats: Mapping[str, int] = {}
     trivial = m <= 1 or (closed and m == 2)  # every order has the same length
     if method != "nearest" and not trivial:
-        pts = np.vstack([o, s])
-        order, status, bound, stats = _search(cdist(pts, pts), method, closed, limit, order)
-    length = path_length(o, s, order, closed=closed)
+        order, status, bound, stats = _search(cdist(pts, pts) if dist is None else dist, method, closed, limit, order)
+    if dist is None:
+        length = path_length(o, s, order, closed=closed)
+    else:
+        length = order_cost(dist, order, closed=closed)
     if trivial:
         status, bound = Status.OPTIMAL, length
     elif bound is not None:
