@@ -12,6 +12,7 @@ outlines for a research scenario, not survey data and not for real flights). Wri
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -80,7 +81,7 @@ def example(seed: int = SEED) -> tuple[dict[str, object], dict[str, object]]:
                   "geometry": {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]]}})
     feats.append({"type": "Feature", "properties": {"role": "depot", "name": "Fröttmaning"},
                   "geometry": {"type": "Point", "coordinates": list(DEPOT)}})
-    zones = {"type": "FeatureCollection", "features": [
+    zones: dict[str, object] = {"type": "FeatureCollection", "features": [
         {"type": "Feature", "properties": {"role": "no-fly", "name": "Schleißheim airfield"},
          "geometry": {"type": "Polygon", "coordinates": [AIRFIELD]}},
         {"type": "Feature", "properties": {"role": "no-fly", "name": "Allianz Arena"},
@@ -89,7 +90,7 @@ def example(seed: int = SEED) -> tuple[dict[str, object], dict[str, object]]:
     return {"type": "FeatureCollection", "features": feats}, zones
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     p = ArgumentParser(prog=PROG, description="Write the worked example of docs/geo.md.")
     p.add_argument("--out", default="data/geo", help="folder for the two GeoJSON files (default data/geo)")
     p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")

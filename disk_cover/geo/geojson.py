@@ -48,9 +48,9 @@ from numpy.typing import NDArray
 from shapely.validation import explain_validity
 
 from disk_cover.errors import InstanceError
+from disk_cover.geo.project import UTM_MARGIN_DEG, Projection, utm_zone, zone_bounds
 from disk_cover.instance.model import DEFAULT_ALTITUDE, Instance
 from disk_cover.instance.validate import ZONE_TOL, crs_string
-from disk_cover.geo.project import UTM_MARGIN_DEG, Projection, utm_zone, zone_bounds
 
 __all__ = ["DEFAULT_CHANNEL", "GeoScenario", "read_geojson"]
 
@@ -150,9 +150,11 @@ class _Reader:
         if role not in _POLYGON_ROLES or (self.zones_only and role != "no-fly"):
             allowed = ("no-fly",) if self.zones_only else _POLYGON_ROLES
             raise self.fail(f"{at}.properties.role", role, f"mixed geometry types: a {kind}'s role is one of {', '.join(allowed)}")
-        polys = [coords] if kind == "Polygon" else coords
-        if kind == "MultiPolygon" and (not isinstance(coords, list) or not coords):
-            raise self.fail(f"{at}.geometry.coordinates", coords, "a MultiPolygon is a non-empty list of polygons")
+        polys: list[Any] = [coords]
+        if kind == "MultiPolygon":
+            if not isinstance(coords, list) or not coords:
+                raise self.fail(f"{at}.geometry.coordinates", coords, "a MultiPolygon is a non-empty list of polygons")
+            polys = coords
         checked = []
         for k, poly in enumerate(polys):
             field = f"{at}.geometry.coordinates" + ("" if kind == "Polygon" else f"[{k}]")

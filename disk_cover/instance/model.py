@@ -41,6 +41,7 @@ from disk_cover.errors import InstanceError
 from disk_cover.files import atomic_write_text
 from disk_cover.instance.channel import channel_radius
 from disk_cover.instance.validate import (
+    crs_string,
     number,
     origin_array,
     pair_list,
@@ -49,12 +50,11 @@ from disk_cover.instance.validate import (
     point_list,
     radii_list,
     region_array,
-    crs_string,
-    zone_list,
-    zones_tuple,
     user_array,
     user_radii_array,
     vector,
+    zone_list,
+    zones_tuple,
 )
 from disk_cover.result import readonly
 
