@@ -6,12 +6,12 @@ The steps, each result checked by code that did not compute it:
 1. the users no allowed stop can serve are refused, by name and feature
    (:func:`disk_cover.geo.zones.unservable_units`);
 2. ``solve_milp`` over the allowed plane (exact: its candidates are the allowed family of
-   :func:`disk_cover.geo.zones.allowed_candidates`);
+   :func:`disk_cover.geo.zones.allowed_candidates`), as one MILP (``row_generation=False``);
 3. the proven shortest visiting order for the zone-avoiding flight distances
    (``plan_path(method="exact", legs=...)``), and the flown route with its detours;
-4. ``refine_path`` moves the stops within their disks (it knows no zones); its stops are
-   kept only when none is inside a zone, they serve every user and the flown route with
-   detours is shorter;
+4. ``refine_path`` moves the stops within their disks in the order found (on the plane
+   without zones); a stop it moved into a zone goes back where it was, and the stops are
+   kept only when they serve every user and the flown route with detours is shorter;
 5. :func:`disk_cover.verify` (coverage, no stop inside a zone) and
    :func:`disk_cover.verify_zones.check_legs` (no leg crosses a zone) on the final route;
    a failure is an :class:`~disk_cover.errors.InternalError`;
@@ -42,6 +42,8 @@ from disk_cover.verify_zones import LegCheck, check_legs
 
 __all__ = ["FieldMission", "plan_mission", "to_waypoints"]
 
+REFINE_ROUNDS = 10
+"""refine_path's rounds (its default) before the one-round fallback of ``_refined``."""
 DISK_VERTICES = 72
 """Vertices of each coverage disk drawn in plan.geojson."""
 
@@ -121,19 +123,21 @@ def plan_mission(
     t0 = time.perf_counter()
     inst = scenario.instance
     _refuse_unservable(scenario, d2d)
-    cover = solve_milp(inst, d2d=d2d, time_limit=time_limit)
+    # one MILP over the pool of allowed candidates: measured 2-3.5 times faster than row
+    # generation on the worked example (docs/geo.md); both are exact
+    cover = solve_milp(inst, d2d=d2d, time_limit=time_limit, row_generation=False)
     path, legs = _order_route(scenario, cover.stops, closed, time_limit)
     stops = np.asarray(cover.stops)
     refined = False
     if refine and stops.shape[0] > 1:
-        ref = refine_path(inst, stops, path.order, d2d=d2d, closed=closed)
-        if verify(inst, ref.stops, d2d=d2d).all_served:
+        moved = _refined(scenario, stops, path, d2d, closed)
+        if moved is not None:
             try:
-                r_path, r_legs = _order_route(scenario, np.asarray(ref.stops), closed, time_limit)
-            except ParameterError:  # a refined stop inside or cut off by a zone: not kept
+                r_path, r_legs = _order_route(scenario, moved, closed, time_limit)
+            except ParameterError:  # a refined stop cut off by a zone: not kept
                 r_path = None
             if r_path is not None and r_path.length < path.length:
-                path, legs, stops, refined = r_path, r_legs, np.asarray(ref.stops), True
+                path, legs, stops, refined = r_path, r_legs, moved, True
     route = legs.route(path.order, closed=closed)
     flown = stops[path.order]
     stop_of = _stop_of(route, flown)
@@ -154,6 +158,28 @@ def plan_mission(
         float(em.hover_s), np.asarray(em.stop_hover_s), refined, closed, d2d, coverage, leg_check,
         time.perf_counter() - t0,
     )
+
+
+def _refined(scenario: GeoScenario, stops: NDArray[np.float64], path: PathResult, d2d: bool, closed: bool) -> NDArray[np.float64] | None:
+    """``refine_path``'s stops (on the plane without zones, in the order found), each one
+    that moved into a zone put back where it was; None unless they serve every user.
+
+    After one refinement round a stop put back still covers the users that round assigned
+    to it (it covered them before); later rounds assign users by the moved stops, so their
+    stops put back may not. So: the full refinement, and if its mix leaves a user unserved,
+    one round; :func:`disk_cover.verify` decides each."""
+    inst = scenario.instance
+    free = inst.replace(no_fly=())
+    zones = zones_of(inst)
+    for rounds in (REFINE_ROUNDS, 1):
+        ref = refine_path(free, stops, path.order, d2d=d2d, closed=closed, reorder=None, max_rounds=rounds)
+        moved = np.asarray(ref.stops, dtype=np.float64).copy()
+        if zones is not None:
+            back = zones.inside(moved)
+            moved[back] = stops[back]
+        if verify(inst, moved, d2d=d2d).all_served:
+            return moved
+    return None
 
 
 def _stop_of(route: NDArray[np.float64], flown: NDArray[np.float64]) -> NDArray[np.int64]:

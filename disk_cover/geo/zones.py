@@ -21,7 +21,7 @@ import shapely
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from disk_cover.cover.candidates import exact_points
+from disk_cover.cover.candidates import maximal_cells
 from disk_cover.cover.units import units
 from disk_cover.errors import InstanceError
 from disk_cover.instance.model import Instance
@@ -131,9 +131,10 @@ def edge_points(
 
 def allowed_candidates(instance: Instance, zones: Zones) -> NDArray[np.float64]:
     r"""The exact candidate family of (P1) over the allowed plane, (c, 2): every user
-    location, the intersection points of every two users' circles, the points where a user's
-    circle meets a zone edge, and the zone vertices within some user's radius; of these only
-    the allowed ones (not inside a zone).
+    location, the corners of the maximal cells of the users' disks
+    (:func:`disk_cover.cover.candidates.maximal_cells`), the points where a user's circle
+    meets a zone edge, and the zone vertices within some user's radius; of these only the
+    allowed ones (not inside a zone).
 
     Notes
     -----
@@ -150,14 +151,17 @@ def allowed_candidates(instance: Instance, zones: Zones) -> NDArray[np.float64]:
     vertices are in F.)
 
     (b) F holds no boundary point. K is connected and meets no zone boundary, so it lies
-    wholly inside one zone or wholly in A; it holds s, so K is in A and F = K. By the argument
-    of :func:`disk_cover.cover.candidates.exact_candidates`, K holds a user location or an
-    intersection point of two circles of S: a candidate, allowed since K is in A.
+    wholly inside one zone or wholly in A; it holds s, so K is in A. Add to S, one at a time,
+    users whose disks meet the current cell until none does: the result S' contains S and
+    its cell K' (inside K, so inside A) is maximal, so by the argument of ``maximal_cells``
+    K' is a whole disk D_u (its centre w_u, a user location, serves S') or has a corner that
+    ``maximal_cells`` keeps: a candidate in A serving S' and so S.
 
     Moving every stop to such a point keeps every user covered and the number of stops, so
     the set cover over this family has the optimum of (P1) over A; in d2d mode the same move
     keeps every covered user covered. Zone vertices farther than r_u from every user u cover
-    nobody and are left out.
+    nobody and are left out. (The test suite checks the optimum against a brute force over
+    the whole family: users, every circle-circle point, circle-edge points, vertices.)
 
     Points on an edge are computed in floating point and may lie a rounding error inside a
     zone; "inside" means deeper than ``ZONE_TOL`` (1e-6 m), so they are kept.
@@ -166,7 +170,7 @@ def allowed_candidates(instance: Instance, zones: Zones) -> NDArray[np.float64]:
     radii = np.asarray(instance.radii)
     on_edges, _ = edge_points(users, radii, zones)
     dist, _ = cKDTree(users).query(zones.vertices, k=1, distance_upper_bound=float(radii.max()) * (1 + 1e-9) + 1e-6)
-    points = np.vstack([exact_points(users, radii), on_edges, zones.vertices[np.isfinite(dist)]])
+    points = np.vstack([maximal_cells(users, radii)[0], on_edges, zones.vertices[np.isfinite(dist)]])
     return points[~zones.inside(points)]
 
 
