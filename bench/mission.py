@@ -126,7 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     inst = sc.instance
     print(f"{inst.name}: {inst.n} users, {len(inst.no_fly)} zones, {inst.crs}, R={inst.radius:.1f} m, {'d2d' if args.d2d else 'strict'}")
     print(f"stops {m.stops.shape[0]} ({m.cover.status.name}, bound {m.cover.bound}); route {m.length:.1f} m "
-          f"({m.path.status.name} order, refined: {'yes' if m.refined else 'no'}); energy {m.energy_j / 1e3:.1f} kJ")
+          f"({m.path.status.name} order, refined: {'yes' if m.refined else 'no'}, hover along the route: {'yes' if m.along_route else 'no'}); energy {m.energy_j / 1e3:.1f} kJ")
     print(f"checks: coverage all served, no stop in a zone; no leg crosses a zone; .plan stops within {worst:.2e} m; {reader}")
     print(f"seconds: import {t_import:.2f}, read {t_read:.2f}, plan {t_plan:.2f}, write {t_write:.2f}, check {t_check:.2f}")
     verdict = "met" if total < TARGET_S and worst < 0.1 else "NOT met"

@@ -30,7 +30,7 @@ def _parser(prog: str) -> ArgumentParser:
     p.add_argument("--d2d", action="store_true", help="the paper's D2D relaxation: a user whose partner is covered is served (default: off)")
     p.add_argument("--crs", default=None, help="projected CRS in metres, e.g. EPSG:25833 (default: the UTM zone of the data)")
     p.add_argument("--end", choices=("home", "last"), default="home", help="end back over the depot with return-to-launch, or land at the last stop (default home)")
-    p.add_argument("--no-refine", action="store_true", help="keep the cover's stops (default: try refine_path, kept only when checked and shorter)")
+    p.add_argument("--no-refine", action="store_true", help="keep the cover's stops (default: try refine_path and hover stops along the route, each kept only when checked and shorter)")
     p.add_argument("--time-limit", type=float, default=None, help="seconds for the cover and for the path each (default: none)")
     p.add_argument("--out", required=True, help="folder for mission.plan, mission.waypoints and plan.geojson (created)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -60,7 +60,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         "users": inst.n, "zones": len(inst.no_fly), "crs": inst.crs, "d2d": m.d2d,
         "stops": int(m.stops.shape[0]), "stops_status": m.cover.status.name,
         "stops_bound": m.cover.bound, "length_m": round(m.length, 3),
-        "path_status": m.path.status.name, "refined": m.refined,
+        "path_status": m.path.status.name, "refined": m.refined, "along_route": m.along_route,
         "energy_kj": round(m.energy_j / 1e3, 3), "flight_s": round(m.flight_s, 1),
         "hover_s": round(m.hover_s, 1), "altitude_m": inst.altitude,
         "radius_m": None if inst.radius is None else round(float(inst.radius), 3),
@@ -75,7 +75,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         print(
             f"stops {summary['stops']} ({m.cover.status.name}, bound {m.cover.bound}); "
             f"route {m.length:.1f} m ({m.path.status.name} order, {detours} detour waypoints, "
-            f"refined: {'yes' if m.refined else 'no'}); energy {m.energy_j / 1e3:.1f} kJ "
+            f"refined: {'yes' if m.refined else 'no'}, hover along the route: {'yes' if m.along_route else 'no'}); energy {m.energy_j / 1e3:.1f} kJ "
             f"({m.flight_s:.0f} s flying + {m.hover_s:.0f} s hovering); checked in {m.runtime:.1f} s"
         )
         for p in paths.values():

@@ -30,7 +30,8 @@ CRS in metres). Overlapping zones are merged (their union), so the instance's zo
 disjoint. Edges are straight lines in the projected plane (for edges of a few km the
 difference from RFC 7946's straight lines in longitude/latitude is below a few cm).
 Without a depot the take-off point is the user nearest the centre of the users' bounding
-box among those not inside a zone.
+box among those not inside a zone; a depot outside the region widens the instance's region
+to hold it (the UAV may take off outside the service area).
 """
 
 from __future__ import annotations

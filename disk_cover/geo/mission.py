@@ -12,10 +12,14 @@ The steps, each result checked by code that did not compute it:
 4. ``refine_path`` moves the stops within their disks in the order found (on the plane
    without zones); a stop it moved into a zone goes back where it was, and the stops are
    kept only when they serve every user and the flown route with detours is shorter;
-5. :func:`disk_cover.verify` (coverage, no stop inside a zone) and
+5. the hover trajectory along that route: hover stops where the route meets each user's
+   disk (:func:`disk_cover.path.hover.hover_stops`, on the route, so out of the zones),
+   their order re-planned on the flight distances; kept when they serve every user and
+   the flown route is shorter;
+6. :func:`disk_cover.verify` (coverage, no stop inside a zone) and
    :func:`disk_cover.verify_zones.check_legs` (no leg crosses a zone) on the final route;
    a failure is an :class:`~disk_cover.errors.InternalError`;
-6. hover times and energy: the rotary-wing model of :mod:`disk_cover.energy` on the flown
+7. hover times and energy: the rotary-wing model of :mod:`disk_cover.energy` on the flown
    length (detours included) and the service demand's hover times.
 """
 
@@ -35,7 +39,9 @@ from disk_cover.geo.geojson import GeoScenario
 from disk_cover.geo.legs import Legs
 from disk_cover.geo.writers import Waypoints
 from disk_cover.geo.zones import unservable_units, zones_of
+from disk_cover.path.hover import hover_stops
 from disk_cover.path.plan import PathResult, plan_path
+from disk_cover.path.targets import targets_of
 from disk_cover.refine import refine_path
 from disk_cover.verify import Coverage, verify
 from disk_cover.verify_zones import LegCheck, check_legs
@@ -59,7 +65,8 @@ class FieldMission:
         when ``closed``); stop_of: (k,) the stop each vertex is, -1 for the depot and detours.
     length: metres of the route; energy_j, flight_s, hover_s: the mission's energy and times.
     hover_by_stop: (m,) seconds per stop.
-    refined: whether the refined stops were kept.
+    refined: whether the refined stops were kept; along_route: whether the hover stops
+        along the route were (step 5 of the module docstring).
     coverage, legs: the independent checks (all served, no stop in a zone; no leg across).
     runtime: seconds.
     """
@@ -76,6 +83,7 @@ class FieldMission:
     hover_s: float
     hover_by_stop: NDArray[np.float64]
     refined: bool
+    along_route: bool
     closed: bool
     d2d: bool
     coverage: Coverage
@@ -138,6 +146,13 @@ def plan_mission(
                 r_path = None
             if r_path is not None and r_path.length < path.length:
                 path, legs, stops, refined = r_path, r_legs, moved, True
+    along = False
+    if refine:
+        hover = _along_route(scenario, legs.route(path.order, closed=closed), d2d)
+        if hover is not None:
+            h_path, h_legs = _order_route(scenario, hover, closed, time_limit)
+            if h_path.length < path.length:
+                path, legs, stops, along = h_path, h_legs, hover, True
     route = legs.route(path.order, closed=closed)
     flown = stops[path.order]
     stop_of = _stop_of(route, flown)
@@ -155,7 +170,7 @@ def plan_mission(
     energy = em.flight_power * flight_s + em.hover_energy_j
     return FieldMission(
         scenario, cover, path, flown, route, stop_of, length, float(energy), float(flight_s),
-        float(em.hover_s), np.asarray(em.stop_hover_s), refined, closed, d2d, coverage, leg_check,
+        float(em.hover_s), np.asarray(em.stop_hover_s), refined, along, closed, d2d, coverage, leg_check,
         time.perf_counter() - t0,
     )
 
@@ -180,6 +195,16 @@ def _refined(scenario: GeoScenario, stops: NDArray[np.float64], path: PathResult
         if verify(inst, moved, d2d=d2d).all_served:
             return moved
     return None
+
+
+def _along_route(scenario: GeoScenario, route: NDArray[np.float64], d2d: bool) -> NDArray[np.float64] | None:
+    """Hover stops along the flown route (:func:`disk_cover.path.hover.hover_stops`: where
+    the route meets each user's disk, merged greedily), None unless they serve every user.
+    They lie on the route, which keeps out of the zones; flying them in the route's order
+    is never longer than the route."""
+    inst = scenario.instance
+    pts = hover_stops(targets_of(inst, d2d), route)
+    return pts if pts.shape[0] and verify(inst, pts, d2d=d2d).all_served else None
 
 
 def _stop_of(route: NDArray[np.float64], flown: NDArray[np.float64]) -> NDArray[np.int64]:

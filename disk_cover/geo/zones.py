@@ -45,8 +45,9 @@ class Zones:
     polygons: one shapely Polygon per zone, in the instance's order.
     forbidden: their union eroded by ``ZONE_TOL`` (prepared): a point is inside a zone when it
         lies in this set.
+    boundary: the union of the zones' boundaries (prepared), for distances to it.
     vertices: (v, 2) every ring vertex (the closing duplicate dropped).
-    starts, ends: (e, 2) the ring edges.
+    starts, ends: (e, 2) the ring edges (``starts`` holds the same points as ``vertices``).
     """
 
     polygons: tuple[shapely.Polygon, ...]
