@@ -114,6 +114,19 @@ def _order_route(scenario: GeoScenario, stops: NDArray[np.float64], closed: bool
     return path, legs
 
 
+def _planned(
+    scenario: GeoScenario, stops: NDArray[np.float64] | None, closed: bool, time_limit: float | None
+) -> tuple[PathResult, Legs, NDArray[np.float64]] | None:
+    """The order and legs of other stops, None when there are none or a zone cuts one off
+    (a stop a rounding error inside a zone, or in a hole of one)."""
+    if stops is None:
+        return None
+    try:
+        return (*_order_route(scenario, stops, closed, time_limit), stops)
+    except ParameterError:
+        return None
+
+
 def plan_mission(
     scenario: GeoScenario,
     *,
@@ -136,23 +149,16 @@ def plan_mission(
     cover = solve_milp(inst, d2d=d2d, time_limit=time_limit, row_generation=False)
     path, legs = _order_route(scenario, cover.stops, closed, time_limit)
     stops = np.asarray(cover.stops)
-    refined = False
+    refined = along = False
     if refine and stops.shape[0] > 1:
-        moved = _refined(scenario, stops, path, d2d, closed)
-        if moved is not None:
-            try:
-                r_path, r_legs = _order_route(scenario, moved, closed, time_limit)
-            except ParameterError:  # a refined stop cut off by a zone: not kept
-                r_path = None
-            if r_path is not None and r_path.length < path.length:
-                path, legs, stops, refined = r_path, r_legs, moved, True
-    along = False
+        tried = _planned(scenario, _refined(scenario, stops, path, d2d, closed), closed, time_limit)
+        if tried is not None and tried[0].length < path.length:
+            path, legs, stops, refined = *tried, True
     if refine:
         hover = _along_route(scenario, legs.route(path.order, closed=closed), d2d)
-        if hover is not None:
-            h_path, h_legs = _order_route(scenario, hover, closed, time_limit)
-            if h_path.length < path.length:
-                path, legs, stops, along = h_path, h_legs, hover, True
+        tried = _planned(scenario, hover, closed, time_limit)
+        if tried is not None and tried[0].length < path.length:
+            path, legs, stops, along = *tried, True
     route = legs.route(path.order, closed=closed)
     flown = stops[path.order]
     stop_of = _stop_of(route, flown)
