@@ -27,8 +27,10 @@ enforced (RFC 7946 says parsers should not reject it).
 
 Projection (:mod:`disk_cover.geo.project`): the UTM zone of the data, or ``crs`` (a projected
 CRS in metres). Overlapping zones are merged (their union), so the instance's zones are
-disjoint. Edges are straight lines in the projected plane (for edges of a few km the
-difference from RFC 7946's straight lines in longitude/latitude is below a few cm).
+disjoint. RFC 7946 draws an edge as a straight line in longitude/latitude, which is curved
+in the projected plane (by 7 cm over an east-west edge of 1.8 km at 48 N, 30 cm over 3.7 km,
+2.2 m over 9 km): every polygon edge is first cut, in longitude/latitude, into pieces of at
+most :data:`DENSIFY_M` (100 m, bending by under 1 mm), whose ends are projected.
 Without a depot the take-off point is the user nearest the centre of the users' bounding
 box among those not inside a zone; a depot outside the region widens the instance's region
 to hold it (the UAV may take off outside the service area).
@@ -58,6 +60,9 @@ __all__ = ["DEFAULT_CHANNEL", "GeoScenario", "read_geojson"]
 DEFAULT_CHANNEL = {"snr_ref_db": 70.0, "snr_threshold_db": 17.1}
 """The paper's channel (gamma_0^U = 70 dB, gamma_th = 17.1 dB, free space): R_C* follows
 from eq. (4) at the altitude when no radius is given (430 m at H = 100 m)."""
+
+DENSIFY_M = 100.0
+"""Metres: the longest piece of a polygon edge projected as a straight segment."""
 
 _POINT_ROLES = ("user", "depot")
 _POLYGON_ROLES = ("region", "no-fly")
@@ -266,7 +271,7 @@ def read_geojson(
     labels: list[str] = []
     for _, _, nm, polys in zones_ll:
         for poly in polys:
-            rings = [proj.forward(np.array(ring)) for ring in poly]
+            rings = [_project_ring(proj, ring) for ring in poly]
             polygons.append(shapely.Polygon(rings[0], rings[1:]))
             labels.append(nm)
     no_fly, zone_names = _merge(polygons, labels)
@@ -274,7 +279,7 @@ def read_geojson(
     region = None
     if main.regions:
         i, polys = main.regions[0]
-        shape = shapely.union_all([shapely.Polygon(proj.forward(np.array(p[0])), [proj.forward(np.array(h)) for h in p[1:]]) for p in polys])
+        shape = shapely.union_all([shapely.Polygon(_project_ring(proj, p[0]), [_project_ring(proj, h) for h in p[1:]]) for p in polys])
         outside = ~shapely.covers(shape.buffer(ZONE_TOL), shapely.points(users))
         if outside.any():
             k = int(np.argmax(outside))
@@ -307,6 +312,21 @@ def read_geojson(
         source=src,
     )
     return GeoScenario(inst, names, features, tuple(zone_names), proj, depot_given)
+
+
+def _project_ring(proj: Projection, ring: list[list[float]]) -> NDArray[np.float64]:
+    """A closed lon/lat ring in metres, each edge cut in lon/lat into pieces of at most
+    ``DENSIFY_M`` metres (measured on the projected ends) first."""
+    ll = np.asarray(ring, dtype=np.float64)
+    xy = proj.forward(ll)
+    pieces = np.maximum(np.ceil(np.hypot(*np.diff(xy, axis=0).T) / DENSIFY_M), 1).astype(np.int64)
+    parts = [ll[:1]]
+    for k, count in enumerate(pieces):
+        t = (np.arange(1, count + 1) / count)[:, None]
+        parts.append(ll[k] + t * (ll[k + 1] - ll[k]))
+    out = proj.forward(np.vstack(parts))
+    out[-1] = out[0]  # closed exactly
+    return out
 
 
 def _pairs(src: str, rd: _Reader, names: tuple[str, ...], features: tuple[int, ...], index: dict[str, int]) -> NDArray[np.int64]:
