@@ -7,8 +7,8 @@ All three come from one :class:`Waypoints` list (the flown route in longitude/la
 * ``MAV_CMD_NAV_TAKEOFF`` (22) to the altitude H above the depot;
 * one ``MAV_CMD_NAV_WAYPOINT`` (16) per route vertex: a stop holds for its hover time
   (param 1, seconds), a detour vertex around a zone holds 0;
-* ``MAV_CMD_NAV_RETURN_TO_LAUNCH`` (20) when the route has come back over the depot, else
-  ``MAV_CMD_NAV_LAND`` (21) at the last stop.
+* ``MAV_CMD_NAV_RETURN_TO_LAUNCH`` (20, frame ``MAV_FRAME_MISSION``) when the route has come
+  back over the depot, else ``MAV_CMD_NAV_LAND`` (21) at the last stop.
 
 Altitudes are H relative to home (``MAV_FRAME_GLOBAL_RELATIVE_ALT`` = 3); home itself is
 written at 0 m in the global frame (0), its altitude above sea level being unknown here.
@@ -31,7 +31,7 @@ from disk_cover.files import atomic_write_text
 
 __all__ = [
     "MAV_CMD_NAV_LAND", "MAV_CMD_NAV_RETURN_TO_LAUNCH", "MAV_CMD_NAV_TAKEOFF",
-    "MAV_CMD_NAV_WAYPOINT", "MAV_FRAME_GLOBAL", "MAV_FRAME_GLOBAL_RELATIVE_ALT",
+    "MAV_CMD_NAV_WAYPOINT", "MAV_FRAME_GLOBAL", "MAV_FRAME_GLOBAL_RELATIVE_ALT", "MAV_FRAME_MISSION",
     "Waypoints", "plan_geojson", "qgc_plan", "write_mission_files", "wpl_text",
 ]
 
@@ -40,6 +40,7 @@ MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
 MAV_CMD_NAV_LAND = 21
 MAV_CMD_NAV_TAKEOFF = 22
 MAV_FRAME_GLOBAL = 0
+MAV_FRAME_MISSION = 2  # a command without a position (RTL)
 MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
 _QGC_FIRMWARE_PX4 = 12  # MAV_AUTOPILOT_PX4; ArduPilot reads the same items
 _QGC_MULTIROTOR = 2  # MAV_TYPE_QUADROTOR
@@ -80,7 +81,7 @@ class Waypoints:
             hold = float(self.hold_s[k]) if k >= 0 else 0.0
             out.append((MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL_RELATIVE_ALT, [hold, 0.0, 0.0, 0.0], float(lat), float(lon), h))
         if self.returns:
-            out.append((MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_FRAME_GLOBAL_RELATIVE_ALT, [0.0] * 4, 0.0, 0.0, 0.0))
+            out.append((MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_FRAME_MISSION, [0.0] * 4, 0.0, 0.0, 0.0))
         else:
             lon, lat = (float(v) for v in self.route[-1])
             out.append((MAV_CMD_NAV_LAND, MAV_FRAME_GLOBAL_RELATIVE_ALT, [0.0] * 4, lat, lon, 0.0))
