@@ -38,20 +38,18 @@ to hold it (the UAV may take off outside the service area).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
-from shapely.validation import explain_validity
 
 from disk_cover.errors import InstanceError
 from disk_cover.geo.project import UTM_MARGIN_DEG, Projection, utm_zone, zone_bounds
+from disk_cover.geo.reader import FeatureReader
 from disk_cover.instance.model import DEFAULT_ALTITUDE, Instance
 from disk_cover.instance.validate import ZONE_TOL, crs_string
 
@@ -64,10 +62,6 @@ from eq. (4) at the altitude when no radius is given (430 m at H = 100 m)."""
 DENSIFY_M = 100.0
 """Metres: the longest piece of a polygon edge projected as a straight segment."""
 
-_POINT_ROLES = ("user", "depot")
-_POLYGON_ROLES = ("region", "no-fly")
-_KNOWN = ("Point", "Polygon", "MultiPolygon")
-_OTHER_RFC = ("MultiPoint", "LineString", "MultiLineString", "GeometryCollection")
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,117 +85,7 @@ class GeoScenario:
     depot_given: bool
 
 
-class _Reader:
-    """One file's features, checked; positions gathered in lon/lat."""
-
-    def __init__(self, path: str | os.PathLike[str], *, zones_only: bool) -> None:
-        self.source = str(path)
-        self.zones_only = zones_only
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InstanceError(self.source, "<file>", self.source, f"cannot read: {getattr(exc, 'strerror', None) or exc}") from None
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InstanceError(self.source, "<json>", f"line {exc.lineno} column {exc.colno}", f"malformed JSON: {exc.msg}") from None
-        if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
-            got = data.get("type") if isinstance(data, dict) else data
-            raise InstanceError(self.source, "type", got, "must be a GeoJSON FeatureCollection")
-        feats = data.get("features")
-        if not isinstance(feats, list):
-            raise InstanceError(self.source, "features", feats, "must be a list of Features")
-        self.users: list[tuple[int, list[float], dict[str, Any]]] = []
-        self.user_ids: list[str] = []
-        self.depots: list[tuple[int, list[float]]] = []
-        self.regions: list[tuple[int, list[list[list[list[float]]]]]] = []
-        self.zones: list[tuple[int, str, list[list[list[list[float]]]]]] = []
-        for i, feat in enumerate(feats):
-            self.feature(i, feat)
-
-    def fail(self, field: str, value: Any, reason: str) -> InstanceError:
-        return InstanceError(self.source, field, value, reason)
-
-    def feature(self, i: int, feat: Any) -> None:
-        at = f"features[{i}]"
-        if not isinstance(feat, dict) or feat.get("type") != "Feature":
-            raise self.fail(f"{at}.type", feat.get("type") if isinstance(feat, dict) else feat, "must be a Feature")
-        props = feat.get("properties")
-        if props is None:
-            props = {}
-        if not isinstance(props, dict):
-            raise self.fail(f"{at}.properties", props, "must be an object or null")
-        geom = feat.get("geometry")
-        if not isinstance(geom, dict):
-            raise self.fail(f"{at}.geometry", geom, "must be a geometry object")
-        kind = geom.get("type")
-        if kind not in _KNOWN:
-            why = "unsupported geometry type" if kind in _OTHER_RFC else "unknown geometry type"
-            raise self.fail(f"{at}.geometry.type", kind, f"{why} (known: {', '.join(_KNOWN)})")
-        coords = geom.get("coordinates")
-        default = ("no-fly" if self.zones_only else None) if kind != "Point" else ("no-fly" if self.zones_only else "user")
-        role = props.get("role", default)
-        if kind == "Point":
-            if role not in _POINT_ROLES:
-                why = "a zones file holds polygons only" if self.zones_only else f"a Point's role is one of {', '.join(_POINT_ROLES)}"
-                raise self.fail(f"{at}.geometry.type", kind, f"mixed geometry types: {why} (role {role!r})")
-            pos = self.position(f"{at}.geometry.coordinates", coords)
-            if role == "user":
-                fid = feat.get("id")
-                self.user_ids.append(str(fid) if fid is not None else f"user {len(self.users)}")
-                self.users.append((i, pos, props))
-            else:
-                self.depots.append((i, pos))
-            return
-        if role not in _POLYGON_ROLES or (self.zones_only and role != "no-fly"):
-            allowed = ("no-fly",) if self.zones_only else _POLYGON_ROLES
-            raise self.fail(f"{at}.properties.role", role, f"mixed geometry types: a {kind}'s role is one of {', '.join(allowed)}")
-        polys: list[Any] = [coords]
-        if kind == "MultiPolygon":
-            if not isinstance(coords, list) or not coords:
-                raise self.fail(f"{at}.geometry.coordinates", coords, "a MultiPolygon is a non-empty list of polygons")
-            polys = coords
-        checked = []
-        for k, poly in enumerate(polys):
-            field = f"{at}.geometry.coordinates" + ("" if kind == "Polygon" else f"[{k}]")
-            checked.append(self.polygon(field, poly))
-        if role == "region":
-            self.regions.append((i, checked))
-        else:
-            name = props.get("name", feat.get("id", f"zone {i}"))
-            self.zones.append((i, str(name), checked))
-
-    def position(self, field: str, value: Any) -> list[float]:
-        if not isinstance(value, list) or len(value) not in (2, 3):
-            raise self.fail(field, value, "a position is [longitude, latitude] (or with altitude)")
-        for j, c in enumerate(value):
-            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-                raise self.fail(f"{field}[{j}]", c, "must be a finite number")
-        lon, lat = float(value[0]), float(value[1])
-        if not -180.0 <= lon <= 180.0:
-            raise self.fail(f"{field}[0]", lon, "longitude outside [-180, 180]")
-        if not -90.0 <= lat <= 90.0:
-            raise self.fail(f"{field}[1]", lat, "latitude outside [-90, 90]")
-        return [lon, lat]
-
-    def polygon(self, field: str, value: Any) -> list[list[list[float]]]:
-        if not isinstance(value, list) or not value:
-            raise self.fail(field, value, "a Polygon is a non-empty list of linear rings")
-        rings = []
-        for r, ring in enumerate(value):
-            if not isinstance(ring, list) or len(ring) < 4:
-                raise self.fail(f"{field}[{r}]", ring, "a linear ring has at least 4 positions")
-            pts = [self.position(f"{field}[{r}][{j}]", p) for j, p in enumerate(ring)]
-            if pts[0] != pts[-1]:
-                raise self.fail(f"{field}[{r}]", [pts[0], pts[-1]], "a linear ring must be closed (first position == last)")
-            rings.append(pts)
-        shape = shapely.Polygon(rings[0], rings[1:])
-        if not shape.is_valid:
-            raise self.fail(field, rings[0][:3], f"invalid polygon: {explain_validity(shape)}")
-        return rings
-
-
-def _choose_crs(readers: list[_Reader], crs: str | None) -> str:
+def _choose_crs(readers: list[FeatureReader], crs: str | None) -> str:
     if crs is not None:
         return crs_string("--crs", crs)
     where: list[tuple[str, str, list[float]]] = []
@@ -243,8 +127,8 @@ def read_geojson(
     (:data:`DEFAULT_CHANNEL`). A user's ``radius`` property overrides it for that user.
     crs: a projected CRS in metres (``"EPSG:..."``); None: the UTM zone of the data.
     Raises InstanceError naming the file, the feature index and the field."""
-    main = _Reader(users_path, zones_only=False)
-    readers = [main] + ([_Reader(zones_path, zones_only=True)] if zones_path is not None else [])
+    main = FeatureReader(users_path, zones_only=False)
+    readers = [main] + ([FeatureReader(zones_path, zones_only=True)] if zones_path is not None else [])
     src = main.source
     if not main.users:
         raise InstanceError(src, "features", "<no Point users>", "must hold at least one user (a Point feature)")
@@ -329,7 +213,7 @@ def _project_ring(proj: Projection, ring: list[list[float]]) -> NDArray[np.float
     return out
 
 
-def _pairs(src: str, rd: _Reader, names: tuple[str, ...], features: tuple[int, ...], index: dict[str, int]) -> NDArray[np.int64]:
+def _pairs(src: str, rd: FeatureReader, names: tuple[str, ...], features: tuple[int, ...], index: dict[str, int]) -> NDArray[np.int64]:
     partner = [-1] * len(names)
     by_pair: dict[str, list[int]] = {}
     for k, (i, _, props) in enumerate(rd.users):
@@ -358,7 +242,7 @@ def _pairs(src: str, rd: _Reader, names: tuple[str, ...], features: tuple[int, .
     return np.array(pairs, dtype=np.int64).reshape(-1, 2)
 
 
-def _radii(src: str, rd: _Reader, features: tuple[int, ...], radius: float | None) -> NDArray[np.float64] | None:
+def _radii(src: str, rd: FeatureReader, features: tuple[int, ...], radius: float | None) -> NDArray[np.float64] | None:
     own = [props.get("radius") for _, _, props in rd.users]
     if all(r is None for r in own):
         return None
