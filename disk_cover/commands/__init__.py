@@ -34,6 +34,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "plan": ("disk_cover.commands.plan", "cover, path, refinement and energy: a plan file"),
     "score": ("disk_cover.commands.score", "verify a plan file and hold it against proven bounds"),
     "energy": ("disk_cover.commands.energy", "the mission energy of a plan file"),
+    "fleet": ("disk_cover.commands.fleet", "routes on one charge each: fewest UAVs or least makespan"),
     "compare": ("bench.compare", "the main job: every method on every instance, proven bounds"),
     "sweep": ("bench.sweep", "a benchmark sweep from a TOML spec on Dask (resumable)"),
     "pareto": ("bench.pareto", "SP count / length / energy fronts"),

@@ -15,7 +15,19 @@ Makespan with k UAVs. The same argument on time: the routes' durations sum to >=
 L_closed / V + hover_s m_lb, so the longest is >= T_lb / k. And some route serves the user
 whose cheapest service is farthest from the depot: it flies at least to the nearest point
 that serves it and back, >= 2 max_u g_u / V + hover_s with g_u = max(0, ||w_u - w_0|| - r_u)
-(d2d: the smaller over u and its partner). The makespan bound is the larger of the two.
+(d2d: the smaller over u and its partner). And, by pigeonhole, of any k + 1 units (users;
+d2d: pairs) two are served by one route, which then flies from the depot to a point of
+each one's disk and back: for units a, b (d2d: the least over their members' disks D_u,
+D_v) it takes at least
+
+    t(a, b) = 2 max(g_u, g_v) / V + h                             when D_u and D_v meet,
+              max(2 max(g_u, g_v), g_u + g_v + ||w_u - w_v|| - r_u - r_v) / V + 2 h   else
+
+(two stops; ||p|| >= g_u, ||q|| >= g_v, ||p - q|| >= ||w_u - w_v|| - r_u - r_v on the walk
+o, p, q, o). So the makespan is >= min over the pairs of such a set of t(a, b); the set is
+chosen among the ``PIGEON_UNITS`` units farthest from the depot, exhaustively when there
+are at most ``PIGEON_SETS`` sets, else farthest-first. The makespan bound is the largest
+of the three.
 
 The certificate holds the packing's users and the length bound (its own certificate);
 :func:`disk_cover.fleet.check.check_fleet` re-derives both with the checkers of those
@@ -25,8 +37,10 @@ this module.
 
 from __future__ import annotations
 
+import itertools
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,10 +51,15 @@ from disk_cover.instance.model import Instance
 from disk_cover.path.length_bounds import LengthBound, length_lower_bound
 from disk_cover.path.targets import trajectory_groups
 
-__all__ = ["FleetBounds", "fleet_bounds", "ceil_div", "LENGTH_NODES"]
+__all__ = ["FleetBounds", "fleet_bounds", "ceil_div", "pigeon_bound", "LENGTH_NODES",
+           "PIGEON_UNITS", "PIGEON_SETS"]
 
 LENGTH_NODES = 4000
 """Node limit of the closed-walk length bound's branch-and-bound (deterministic)."""
+PIGEON_UNITS = 24
+"""The pigeonhole bound picks its k + 1 units among this many farthest ones."""
+PIGEON_SETS = 20_000
+"""Exhaustive search over the (k + 1)-sets when there are at most this many."""
 _CEIL_RTOL = 1e-12
 
 
@@ -63,15 +82,74 @@ class FleetBounds:
     far_user: int
     far_s: float
     fleet: int
+    pigeon: Mapping[int, tuple[float, tuple[int, ...]]] = field(default_factory=dict)
 
     def makespan(self, uavs: int) -> float:
-        """max(T_lb / k, far_s) for k UAVs."""
-        return max(self.time_s / uavs, self.far_s)
+        """max(T_lb / k, far_s, the pigeonhole bound when computed for k) for k UAVs."""
+        return max(self.time_s / uavs, self.far_s, self.pigeon.get(uavs, (0.0, ()))[0])
+
+    def with_pigeon(self, instance: Instance, model: FleetModel, uavs: int) -> FleetBounds:
+        """These bounds with the pigeonhole bound for ``uavs`` UAVs added."""
+        if uavs in self.pigeon:
+            return self
+        return replace(self, pigeon={**self.pigeon, uavs: pigeon_bound(instance, model, uavs)})
 
 
-def fleet_bounds(instance: Instance, model: FleetModel, *, time_limit: float | None = None,
-                 seed: int = 0) -> FleetBounds:
-    """The bounds of the module docstring for this instance and model."""
+def _pair_times(instance: Instance, model: FleetModel, reps: NDArray[np.int64]) -> NDArray[np.float64]:
+    """t(a, b) of the module docstring for the units of the users ``reps`` (d2d: with their
+    partners), as a matrix."""
+    members = [reps]
+    if model.d2d and instance.pairs.shape[0]:
+        partner = instance.partner[reps]
+        members.append(np.where(partner >= 0, partner, reps))
+    o, v, h = instance.origin, model.speed, model.hover_s
+    best = np.full((reps.size, reps.size), np.inf)
+    for mu in members:
+        for mv in members:
+            wu, wv = instance.users[mu], instance.users[mv]
+            ru, rv = instance.radii[mu], instance.radii[mv]
+            gu = np.maximum(np.linalg.norm(wu - o, axis=1) - ru, 0.0)
+            gv = np.maximum(np.linalg.norm(wv - o, axis=1) - rv, 0.0)
+            sep = np.linalg.norm(wu[:, None, :] - wv[None, :, :], axis=2) - ru[:, None] - rv[None, :]
+            two = np.maximum(2.0 * np.maximum(gu[:, None], gv[None, :]), gu[:, None] + gv[None, :] + sep)
+            t = np.where(sep <= 0.0, 2.0 * np.maximum(gu[:, None], gv[None, :]) / v + h,
+                         two / v + 2.0 * h)
+            best = np.minimum(best, t)
+    return best
+
+
+def pigeon_bound(instance: Instance, model: FleetModel, uavs: int) -> tuple[float, tuple[int, ...]]:
+    """(the pigeonhole makespan bound for ``uavs`` UAVs, one user per unit of its set)."""
+    gap, _ = unit_reach(instance, model.d2d)
+    unit_of = trajectory_groups(instance, d2d=model.d2d)
+    _, first = np.unique(unit_of, return_index=True)  # one user per unit
+    reps = first[np.argsort(-gap[first], kind="stable")][:PIGEON_UNITS].astype(np.int64)
+    size = uavs + 1
+    if reps.size < size:
+        return 0.0, ()
+    t = _pair_times(instance, model, reps)
+    np.fill_diagonal(t, np.inf)
+    if math.comb(reps.size, size) <= PIGEON_SETS:
+        best, chosen = -1.0, tuple[int, ...]()
+        for combo in itertools.combinations(range(reps.size), size):
+            idx = np.asarray(combo)
+            val = float(t[np.ix_(idx, idx)].min())
+            if val > best:
+                best, chosen = val, combo
+    else:
+        pick: list[int] = [0]
+        while len(pick) < size:
+            rest = np.setdiff1d(np.arange(reps.size), pick)
+            pick.append(int(rest[np.argmax(t[np.ix_(rest, np.asarray(pick))].min(axis=1))]))
+        chosen = tuple(pick)
+        best = float(t[np.ix_(np.asarray(pick), np.asarray(pick))].min())
+    return best, tuple(int(reps[i]) for i in chosen)
+
+
+def fleet_bounds(instance: Instance, model: FleetModel, *, uavs: int | None = None,
+                 time_limit: float | None = None, seed: int = 0) -> FleetBounds:
+    """The bounds of the module docstring for this instance and model (the pigeonhole
+    makespan bound for ``uavs`` UAVs when given)."""
     pack = packing_bound(instance, d2d=model.d2d, seed=seed)
     length = length_lower_bound(
         instance.origin, instance.users, instance.radii,
@@ -83,7 +161,7 @@ def fleet_bounds(instance: Instance, model: FleetModel, *, time_limit: float | N
     time_s = length.value / model.speed + model.hover_s * m_lb
     gap, _ = unit_reach(instance, model.d2d)
     far = int(np.argmax(gap))
-    return FleetBounds(
+    out = FleetBounds(
         stops=m_lb,
         packing_users=np.asarray(pack.users, dtype=np.int64),
         length=length,
@@ -93,3 +171,4 @@ def fleet_bounds(instance: Instance, model: FleetModel, *, time_limit: float | N
         far_s=float(2.0 * gap[far] / model.speed + model.hover_s),
         fleet=max(1, ceil_div(energy, model.battery_j)),
     )
+    return out if uavs is None else out.with_pigeon(instance, model, uavs)

@@ -76,6 +76,41 @@ def _groups(instance: Instance, d2d: bool) -> NDArray[np.int64]:
     return g
 
 
+def _pair_time(instance: Instance, d2d: bool, a: int, b: int, v: float, h: float) -> float:
+    """The least time of a closed route from the depot that serves units a and b (users,
+    d2d: with their partners), as :mod:`disk_cover.fleet.bounds` argues it, recomputed."""
+    o = np.asarray(instance.origin, dtype=np.float64)
+
+    def members(u: int) -> list[int]:
+        p = int(instance.partner[u]) if d2d else -1
+        return [u] if p < 0 else [u, p]
+
+    best = math.inf
+    for u in members(a):
+        for w in members(b):
+            ru, rw = float(instance.radii[u]), float(instance.radii[w])
+            gu = max(float(np.hypot(*(instance.users[u] - o))) - ru, 0.0)
+            gw = max(float(np.hypot(*(instance.users[w] - o))) - rw, 0.0)
+            sep = float(np.hypot(*(instance.users[u] - instance.users[w]))) - ru - rw
+            if sep <= 0.0:
+                t = 2.0 * max(gu, gw) / v + h
+            else:
+                t = max(2.0 * max(gu, gw), gu + gw + sep) / v + 2.0 * h
+            best = min(best, t)
+    return best
+
+
+def _pigeon(instance: Instance, d2d: bool, users: tuple[int, ...], k: int, v: float, h: float,
+            problems: list[str]) -> float:
+    """The pigeonhole makespan bound re-derived from its k + 1 users (0 when it fails)."""
+    g = _groups(instance, d2d)
+    idx = [int(u) for u in users]
+    if len(idx) != k + 1 or any(not 0 <= u < instance.n for u in idx) or len({int(g[u]) for u in idx}) != len(idx):
+        problems.append(f"the pigeonhole certificate for k = {k} is not {k + 1} distinct units")
+        return 0.0
+    return min(_pair_time(instance, d2d, a, b, v, h) for i, a in enumerate(idx) for b in idx[i + 1:])
+
+
 def _bounds(instance: Instance, result: FleetResult, problems: list[str]) -> tuple[int, float]:
     """The fleet and makespan bounds re-derived from the certificate."""
     model, b = result.model, result.bounds
@@ -104,6 +139,8 @@ def _bounds(instance: Instance, result: FleetResult, problems: list[str]) -> tup
     far = 2.0 * float(gap.max()) / v + h
     k = max(int(result.uavs), 1)
     makespan = max((length / v + h * users.size) / k, far)
+    if k in b.pigeon:
+        makespan = max(makespan, _pigeon(instance, d2d, b.pigeon[k][1], k, v, h, problems))
     if b.fleet > fleet:
         problems.append(f"fleet bound {b.fleet} above the re-derived {fleet}")
     if b.makespan(k) > makespan * (1.0 + _RTOL):
@@ -121,7 +158,9 @@ def check_fleet(instance: Instance, result: FleetResult) -> FleetCheck:
     v, h, battery = float(model.speed), float(model.hover_s), float(model.battery_j)
     p_fly, p_hover = rotor_power(model.uav, v), rotor_power(model.uav, 0.0)
     o = np.asarray(instance.origin, dtype=np.float64)
-    lengths, durations, energies = [], [], []
+    lengths: list[float] = []
+    durations: list[float] = []
+    energies: list[float] = []
     for i, r in enumerate(routes):
         if r.shape[0] == 0 or not np.isfinite(r).all():
             problems.append(f"route {i} is empty or not finite")

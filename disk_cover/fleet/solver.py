@@ -239,8 +239,8 @@ def plan_fleet(
     limit = check_time_limit("time_limit", time_limit)
     deadline = None if limit is None else t0 + limit
     check_reachable(instance, model)
-    bounds = fleet_bounds(instance, model, time_limit=None if limit is None else 0.25 * limit,
-                          seed=int(seed))
+    bounds = fleet_bounds(instance, model, uavs=None if uavs is None else int(uavs),
+                          time_limit=None if limit is None else 0.25 * limit, seed=int(seed))
     if uavs is not None and bounds.fleet > uavs:
         raise ParameterError("uavs", uavs, f"is below the proven fleet bound {bounds.fleet} "
                              f"({model.describe()})")
@@ -255,6 +255,7 @@ def plan_fleet(
     lengths = np.array([model.route_length(instance.origin, p) for p in pts])
     n_stops = np.array([p.shape[0] for p in pts])
     uav_count = int(uavs) if uavs is not None else max(len(pts), 1)
+    bounds = bounds.with_pigeon(instance, model, uav_count)
     result_kind = str(objective)
     objective_value = (float(len(pts)) if result_kind == "fleet"
                        else float(max((model.route_duration(float(a), int(b))

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,8 +89,12 @@ def solve_vrp(origin: NDArray[np.float64], cand: Candidates, model: FleetModel, 
     if time_limit is not None:
         stops.append(MaxRuntime(max(time_limit, 1e-3)))
     t0 = time.perf_counter()
-    res = m.solve(MultipleCriteria(stops) if len(stops) > 1 else stops[0], seed=seed,
-                  display=False)
+    with warnings.catch_warnings():
+        # a cap no plan meets drives PyVRP's penalties to their maximum; its answer then
+        # says infeasible, which is all the search needs to know
+        warnings.simplefilter("ignore", category=UserWarning)
+        res = m.solve(MultipleCriteria(stops) if len(stops) > 1 else stops[0], seed=seed,
+                      display=False)
     elapsed = time.perf_counter() - t0
     routes = [[int(a.idx) for a in r.schedule() if a.is_client()] for r in res.best.routes()]
     return VrpAnswer(
