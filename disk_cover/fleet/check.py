@@ -139,7 +139,7 @@ def _bounds(instance: Instance, result: FleetResult, problems: list[str]) -> tup
     far = 2.0 * float(gap.max()) / v + h
     k = max(int(result.uavs), 1)
     makespan = max((length / v + h * users.size) / k, far)
-    if k in b.pigeon:
+    if k in b.pigeon and b.pigeon[k][1]:  # an empty set claims nothing (fewer units than k + 1)
         makespan = max(makespan, _pigeon(instance, d2d, b.pigeon[k][1], k, v, h, problems))
     if b.fleet > fleet:
         problems.append(f"fleet bound {b.fleet} above the re-derived {fleet}")

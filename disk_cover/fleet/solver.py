@@ -47,6 +47,7 @@ from disk_cover.energy.power import RotaryWing
 from disk_cover.errors import InternalError, ParameterError
 from disk_cover.fleet.bounds import FleetBounds, fleet_bounds
 from disk_cover.fleet.model import DEFAULT_HOVER_S, FleetModel, check_reachable
+from disk_cover.fleet.refine import refine_route
 from disk_cover.fleet.result import FleetResult
 from disk_cover.fleet.stops import Candidates, candidate_stops
 from disk_cover.fleet.vrp import VrpAnswer, solve_vrp
@@ -251,7 +252,7 @@ def plan_fleet(
                 deadline)
     found = OBJECTIVES[objective](s)
     routes = [] if found is None else found
-    pts = tuple(readonly(s.points(r)) for r in routes)
+    pts = tuple(readonly(refine_route(instance, cand, r)) for r in routes)
     lengths = np.array([model.route_length(instance.origin, p) for p in pts])
     n_stops = np.array([p.shape[0] for p in pts])
     uav_count = int(uavs) if uavs is not None else max(len(pts), 1)

@@ -35,7 +35,7 @@ from disk_cover.fleet.model import FleetModel, unit_reach
 from disk_cover.instance.model import Instance
 from disk_cover.verify import verify
 
-__all__ = ["Candidates", "NEIGHBOURS", "candidate_stops", "anchors_of"]
+__all__ = ["Candidates", "NEIGHBOURS", "candidate_stops", "anchors_of", "step_inside"]
 
 NEIGHBOURS = 3
 """Alternatives towards this many nearest other stops, per stop."""
@@ -77,7 +77,7 @@ def anchors_of(instance: Instance, stops: NDArray[np.float64], d2d: bool) -> lis
     return [users[cuts[m]:cuts[m + 1]].astype(np.int64) for m in range(stops.shape[0])]
 
 
-def _step(q: NDArray[np.float64], target: NDArray[np.float64], centres: NDArray[np.float64],
+def step_inside(q: NDArray[np.float64], target: NDArray[np.float64], centres: NDArray[np.float64],
           radii: NDArray[np.float64]) -> NDArray[np.float64]:
     """q + t (target - q) for the largest t in [0, 1] inside every disk (q inside all)."""
     d = target - q
@@ -125,7 +125,7 @@ def candidate_stops(instance: Instance, stops: NDArray[np.float64], model: Fleet
     for m, anchors in enumerate(anchors_of(instance, stops, model.d2d)):
         if anchors.size == 0:
             continue
-        home = _step(stops[m], o, instance.users[anchors], instance.radii[anchors])
+        home = step_inside(stops[m], o, instance.users[anchors], instance.radii[anchors])
         if np.linalg.norm(home - o) > far:
             groups.extend(_split(instance, anchors, model.d2d))
             n_split += 1
@@ -138,7 +138,7 @@ def candidate_stops(instance: Instance, stops: NDArray[np.float64], model: Fleet
     points, label = [], []
     for g, (q, anchors) in enumerate(groups):
         c, r = instance.users[anchors], instance.radii[anchors]
-        alts = [q, _step(q, o, c, r)] + [_step(q, seeds[j], c, r) for j in nbr[g] if j != g]
+        alts = [q, step_inside(q, o, c, r)] + [step_inside(q, seeds[j], c, r) for j in nbr[g] if j != g]
         keep: list[NDArray[np.float64]] = []
         for a in alts:
             if all(float(np.linalg.norm(a - b)) > 1.0 for b in keep):
