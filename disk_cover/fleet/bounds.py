@@ -29,7 +29,14 @@ chosen among the ``PIGEON_UNITS`` units farthest from the depot, exhaustively wh
 are at most ``PIGEON_SETS`` sets, else farthest-first. The makespan bound is the largest
 of the three.
 
-The certificate holds the packing's users and the length bound (its own certificate);
+Beyond ``LENGTH_USERS`` users, L_closed is the bound for a subset of the users (the
+packing's units and, in every square cell of side r_max, the unit farthest from the depot,
+whole D2D pairs in d2d mode): a walk that serves every user serves the subset, so its bound
+holds, and the branch-and-bound's cone programs stay small (at 3 000 users the bound on
+all users took 81 s for 200 nodes).
+
+The certificate holds the packing's users, the length bound's users and the length bound
+(its own certificate);
 :func:`disk_cover.fleet.check.check_fleet` re-derives both with the checkers of those
 bounds and recomputes the rest from coordinates and the power formula, with no code of
 this module.
@@ -60,6 +67,8 @@ PIGEON_UNITS = 24
 """The pigeonhole bound picks its k + 1 units among this many farthest ones."""
 PIGEON_SETS = 20_000
 """Exhaustive search over the (k + 1)-sets when there are at most this many."""
+LENGTH_USERS = 300
+"""Above this many users the closed-walk bound is computed on a subset (module docstring)."""
 _CEIL_RTOL = 1e-12
 
 
@@ -71,12 +80,13 @@ def ceil_div(a: float, b: float) -> int:
 @dataclass(frozen=True)
 class FleetBounds:
     """stops: m_lb; packing_users: its certificate; length: the L_closed bound (with its
-    certificate); energy_j: E_lb; time_s: T_lb; far_user: the user of the single-sortie
+    certificate) on the users ``length_users``; energy_j: E_lb; time_s: T_lb; far_user: the user of the single-sortie
     term, far_s its round-trip time; fleet: ceil(E_lb / battery)."""
 
     stops: int
     packing_users: NDArray[np.int64]
     length: LengthBound
+    length_users: NDArray[np.int64]
     energy_j: float
     time_s: float
     far_user: int
@@ -130,12 +140,11 @@ def pigeon_bound(instance: Instance, model: FleetModel, uavs: int) -> tuple[floa
     t = _pair_times(instance, model, reps)
     np.fill_diagonal(t, np.inf)
     if math.comb(reps.size, size) <= PIGEON_SETS:
-        best, chosen = -1.0, tuple[int, ...]()
-        for combo in itertools.combinations(range(reps.size), size):
-            idx = np.asarray(combo)
-            val = float(t[np.ix_(idx, idx)].min())
-            if val > best:
-                best, chosen = val, combo
+        sets = np.array(list(itertools.combinations(range(reps.size), size)), dtype=np.int64)
+        a, b = np.triu_indices(size, 1)
+        worst = t[sets[:, a], sets[:, b]].min(axis=1)  # each set's least pair time
+        i = int(np.argmax(worst))  # the first best set, as the sets are in lexicographic order
+        best, chosen = float(worst[i]), tuple(int(x) for x in sets[i])
     else:
         pick: list[int] = [0]
         while len(pick) < size:
@@ -146,14 +155,31 @@ def pigeon_bound(instance: Instance, model: FleetModel, uavs: int) -> tuple[floa
     return best, tuple(int(reps[i]) for i in chosen)
 
 
+def _length_users(instance: Instance, d2d: bool, packing: NDArray[np.int64]) -> NDArray[np.int64]:
+    """All users up to LENGTH_USERS, else the subset of the module docstring (sorted)."""
+    if instance.n <= LENGTH_USERS:
+        return np.arange(instance.n, dtype=np.int64)
+    gap, _ = unit_reach(instance, d2d)
+    cell = np.floor((instance.users - instance.users.min(axis=0)) / instance.max_radius).astype(np.int64)
+    key = cell[:, 0] * (int(cell[:, 1].max()) + 1) + cell[:, 1]
+    order = np.lexsort((-gap, key))  # by cell, farthest first within it
+    first = order[np.r_[True, key[order][1:] != key[order][:-1]]]
+    pick = np.union1d(first, packing)
+    if d2d and instance.pairs.shape[0]:
+        partner = instance.partner[pick]
+        pick = np.union1d(pick, partner[partner >= 0])
+    return pick.astype(np.int64)
+
+
 def fleet_bounds(instance: Instance, model: FleetModel, *, uavs: int | None = None,
                  time_limit: float | None = None, seed: int = 0) -> FleetBounds:
     """The bounds of the module docstring for this instance and model (the pigeonhole
     makespan bound for ``uavs`` UAVs when given)."""
     pack = packing_bound(instance, d2d=model.d2d, seed=seed)
+    sub = _length_users(instance, model.d2d, np.asarray(pack.users, dtype=np.int64))
     length = length_lower_bound(
-        instance.origin, instance.users, instance.radii,
-        groups=trajectory_groups(instance, d2d=model.d2d), closed=True,
+        instance.origin, instance.users[sub], instance.radii[sub],
+        groups=trajectory_groups(instance, d2d=model.d2d)[sub], closed=True,
         time_limit=time_limit, node_limit=LENGTH_NODES, seed=seed,
     )
     m_lb = int(pack.value)
@@ -165,6 +191,7 @@ def fleet_bounds(instance: Instance, model: FleetModel, *, uavs: int | None = No
         stops=m_lb,
         packing_users=np.asarray(pack.users, dtype=np.int64),
         length=length,
+        length_users=sub,
         energy_j=float(energy),
         time_s=float(time_s),
         far_user=far,

@@ -122,8 +122,15 @@ def _bounds(instance: Instance, result: FleetResult, problems: list[str]) -> tup
     if users.size < b.stops:
         problems.append(f"bound's stop count {b.stops} above its packing's {users.size}")
     try:
-        length = check_length_bound(instance.origin, instance.users, instance.radii, b.length,
-                                    groups=_groups(instance, d2d), closed=True)
+        sub = np.asarray(b.length_users, dtype=np.int64)
+        if sub.size == 0 or sub.min() < 0 or sub.max() >= instance.n or np.unique(sub).size != sub.size:
+            raise InternalError("its users are not distinct users of the instance")
+        partner = instance.partner[sub] if d2d else np.full(sub.size, -1)
+        if not np.isin(partner[partner >= 0], sub).all():
+            raise InternalError("a D2D pair is split (a walk may serve it by the partner left out)")
+        # a walk that serves every user serves these, so their bound holds for all
+        length = check_length_bound(instance.origin, instance.users[sub], instance.radii[sub],
+                                    b.length, groups=_groups(instance, d2d)[sub], closed=True)
     except InternalError as exc:
         problems.append(f"closed-walk length bound: {exc}")
         length = 0.0
