@@ -284,7 +284,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
 
     args = _parser().parse_args(argv)
     if args.modes and not set(args.modes.split(",")) <= {"strict", "d2d"}:
-        raise SystemExit(_parser().error(f"--modes {args.modes!r}: strict and/or d2d"))
+        _parser().error(f"--modes {args.modes!r}: strict and/or d2d")
     out = Path(args.out)
     check_writable(out)
     if args.figure:
