@@ -7,11 +7,11 @@ headline table (between the markers ``<!-- compare-summary: begin -->`` and ``<!
 compare-summary: end -->``) from them, naming the commit that made them.
 
 ``check RUN`` compares the deterministic columns of RUN's ``results.json`` with the committed
-``docs/results/compare/results.csv``: per row the instance, method, mode, SP count, proven SP
-bound, status and verification, and the own and toolkit path lengths and the trajectory
-bound of every row that no time limit cut (status TIME_LIMIT or "time limit" in the note;
-those depend on the machine's speed); and that the README's table is the one ``write``
-renders from the committed files. A change that moves an answer must move the tables in the
+``docs/results/compare/results.csv``: per row the SP count, proven SP bound, status and
+verification, and the own and toolkit path lengths and the trajectory bound, of every row
+that no time limit cut on either side (status TIME_LIMIT or "time limit" in the note: those
+depend on the machine's speed; see :func:`row_differences`); and that the README's table is
+the one ``write`` renders from the committed files. A change that moves an answer must move the tables in the
 same commit: a test runs the main job and this check in CI (tests/test_tables.py).
 """
 
@@ -75,20 +75,27 @@ def _same_length(a: Any, b: Any) -> bool:
 
 
 def row_differences(run: Sequence[Mapping[str, Any]], committed: Sequence[Mapping[str, Any]]) -> list[str]:
-    """One line per deterministic cell that differs (or row that is missing on one side)."""
+    """One line per deterministic cell that differs (or row that is missing on one side).
+
+    A row that a time limit cut (on either side) is compared by its key only: its stops,
+    status and lengths depend on the machine's speed. So are the SP bounds of an (instance,
+    mode) whose exact MILP was cut, and the trajectory bound of one whose trajectory was."""
     new, old = {_key(r): r for r in run}, {_key(r): r for r in committed}
     out = [f"{' '.join(k)}: only in the committed table" for k in old.keys() - new.keys()]
     out += [f"{' '.join(k)}: not in the committed table" for k in new.keys() - old.keys()]
-    cut = {(r["instance"], r["mode"]) for r in run if r["method"] == "trajectory" and _timed_out(r)}
+    cut = {(r["instance"], r["mode"], r["method"]) for r in (*run, *committed) if _timed_out(r)}
     for k in sorted(new.keys() & old.keys()):
         a, b = new[k], old[k]
+        group = (k[0], k[2])
+        if (*group, k[1]) in cut:
+            continue
         for col in EXACT:
+            if col == "lower_bound" and (*group, "milp-exact") in cut:
+                continue
             if _text(a[col]) != _text(b[col]):
                 out.append(f"{' '.join(k)}: {col} {_text(b[col])!r} committed, {_text(a[col])!r} now")
-        if _timed_out(a) or _timed_out(b):
-            continue
         for col in LENGTHS:
-            if col == "path_lower_bound" and (k[0], k[2]) in cut:
+            if col == "path_lower_bound" and (*group, "trajectory") in cut:
                 continue
             if not _same_length(a[col], b[col]):
                 out.append(f"{' '.join(k)}: {col} {b[col]} committed, {a[col]} now")
