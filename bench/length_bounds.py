@@ -4,13 +4,13 @@
     python -m bench.length_bounds --instances data/paper-*.json --time-limit 10
     python -m bench.length_bounds --node-limit 400     # deterministic: the same tree on any machine
     python -m bench.length_bounds --instances ../shared/data/cetsp/bubbles1.txt --time-limit 30
-    python -m bench.length_bounds --node-limit 500 --upper --results docs/compare-5c6740a/results.csv
+    python -m bench.length_bounds --node-limit 500 --upper --results docs/compare-5c6740a/ (git history) results.csv
 
 Per instance and mode (a Markdown table on stdout): groups (users, or pairs and lone users
 in d2d), essential groups, the disjoint-disk bound, the branch-and-bound's status, bound and
 best trajectory length (``exact_trajectory``), the method and value of the returned bound,
 the independent checker's re-derived value, runtime, and (data/ instances) the gap of today's
-best path of ``bench.compare`` (docs/compare/results.md, the least ``path_length`` of any
+best path of ``bench.compare`` (docs/results/compare/results.md, the least ``path_length`` of any
 method in that mode) to the bound: (best - bound) / best; and whether the search's hover
 stops (``ExactTrajectory.stops``) serve every user by :func:`disk_cover.verify`.
 

@@ -1,5 +1,5 @@
 """``python -m bench.trajectory_data [--instances data/*.json] [--kicks K | --time-limit S]
-[--baseline docs/compare/results.md] [--out DIR]``: hover trajectories on the data set
+[--baseline docs/results/compare/results.md] [--out DIR]``: hover trajectories on the data set
 against the best paths of ``bench.compare``.
 
 Per instance and mode (strict, d2d): the open hover trajectory of
@@ -127,8 +127,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("--kicks", type=int, default=None)
     p.add_argument("--time-limit", type=float, default=None)
-    p.add_argument("--baseline", default="docs/compare/results.md")
-    p.add_argument("--out", default="bench-out/trajectory_data")
+    p.add_argument("--baseline", default="docs/results/compare/results.md")
+    p.add_argument("--out", default="results/trajectory_data")
     args = p.parse_args(argv)
     base = baseline_paths(Path(args.baseline))
     rows: list[dict[str, Any]] = []
