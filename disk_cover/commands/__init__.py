@@ -39,6 +39,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "pareto": ("bench.pareto", "SP count / length / energy fronts"),
     "scale": ("bench.scale", "fast_cover and solve_milp at 10^5 to 10^6 users"),
     "cetsp": ("bench.cetsp", "fly-by tours on CETSP sets against best-known lengths"),
+    "kmeans-scale": ("bench.kmeans_scale", "the paper's K-means (K swept) at 10^4 to 10^6 users"),
 }
 """Every command: name -> (module, one-line help), in the order ``--help`` lists them."""
 
