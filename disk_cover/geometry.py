@@ -147,8 +147,10 @@ def nearest_order(origin: ArrayLike, stops: ArrayLike) -> NDArray[np.int64]:
     computes them (the tests keep that walk and compare): a KD-tree over the unvisited stops
     (rebuilt once half of its points are visited) proposes the nearest ones, and every stop
     whose tree distance is within a relative 1e-9 of the nearest unvisited one is measured
-    by that formula, the least (then the lowest index) chosen. About O(m log m) on spread
-    stops (0.3 s at 3 10^4), O(m) memory.
+    by that formula, the least (then the lowest index) chosen. Each stop's 17 nearest are
+    looked up in one batch first; the live tree is asked only when they are all visited.
+    About O(m log m) on spread stops (3 10^4 uniform stops: 2.2 s at a load average of 22
+    on the 2-core machine; the plain walk is O(m^2)), O(m) memory.
     """
     o = np.asarray(origin, dtype=np.float64).reshape(2)
     s = as_stops(stops)

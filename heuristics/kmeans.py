@@ -325,7 +325,7 @@ def kmeans_plan(
         further K once it has passed, and step 4 stops adding SPs at it: a plan cut short
         leaves users unserved and says so (status INCOMPLETE, ``params["cut_by_time"]``).
         Step 4 places about one SP per uncovered patch, which grows with the density: at
-        10^5 uniform users K = 3 adds 29 541 SPs (309 s), so large instances need a limit.
+        10^5 uniform users the sweep adds 91 602 SPs over K = 3..16 (29 541 at K = 3).
     options: all of the above as one :class:`KMeansOptions`; when given, the other
         keyword arguments are ignored.
 
@@ -337,10 +337,13 @@ def kmeans_plan(
     -----
     A heuristic: no bound on the SP count (``plan.bound`` is None). Step 4 serves every
     user it handles, so the plan serves everyone; ``verify`` checks it. Cost per K: one
-    K-means (O(n K) per iteration) and O(n s) per added SP (s segments). Measured at 10^4
-    uniform users in the paper's square (2 cores): K = 3 adds about 2 800 SPs in 2.3 s
-    (each C or D disk holds its user on its far edge and mostly overlaps what is already
-    covered), the whole sweep ends at K = 14 in about 6 s.
+    K-means (O(n K) per iteration), O(n s) once for the users' nearest segments (s
+    segments), and per added SP a KD-tree question shared by 64 users and an insertion in its
+    segment's chain (:func:`add_stop_points`); the final order is a KD-tree walk. Each C or D
+    disk holds its user on its far edge and mostly overlaps what is already covered, so the
+    SPs are many: at 10^5 uniform users in the paper's square the whole sweep (K = 3..16,
+    91 602 SPs added) takes 58 s strict and 36 s d2d on the shared 2-core machine at load
+    average 16 (15 and 10 CPU seconds; ``python -m bench.kmeans_scale``, docs/heuristics.md).
 
     Examples
     --------
