@@ -342,8 +342,9 @@ def kmeans_plan(
     segment's chain (:func:`add_stop_points`); the final order is a KD-tree walk. Each C or D
     disk holds its user on its far edge and mostly overlaps what is already covered, so the
     SPs are many: at 10^5 uniform users in the paper's square the whole sweep (K = 3..16,
-    91 602 SPs added) takes 58 s strict and 36 s d2d on the shared 2-core machine at load
-    average 16 (15 and 10 CPU seconds; ``python -m bench.kmeans_scale``, docs/heuristics.md).
+    91 602 SPs added) takes 31 s strict and 15 s d2d on the shared 2-core machine at load
+    average 5, 58 s and 36 s at 16 (15-17 and 10 CPU seconds; ``python -m
+    bench.kmeans_scale``, docs/heuristics.md).
 
     Examples
     --------
