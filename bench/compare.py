@@ -109,6 +109,9 @@ def _parser(prog: str) -> ArgumentParser:
                    help="hover seconds per stop (default: from --demand-mbit)")
     p.add_argument("--demand-mbit", type=float, default=None, metavar="MBIT",
                    help="per-user demand, Mbit, served at the channel's rate (default 10 Mbit at 1 MHz)")
+    p.add_argument("--battery-kj", type=float, default=None, metavar="KJ",
+                   help="usable energy of one charge, kJ: each row then says whether its plan flies "
+                   "on one charge and how many sorties it needs split at the depot (default: none)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     return p
 
@@ -173,6 +176,7 @@ def _settings(args: Any, plans: tuple[tuple[str, PlanFile], ...], out: Path) -> 
     _positive("--time-limit (s)", args.time_limit)
     _positive("--path-time-limit (s)", args.path_time_limit)
     _positive("--speed (m/s)", args.speed)
+    _positive("--battery-kj (kJ)", args.battery_kj)
     if args.jobs < 1:
         raise ParameterError("--jobs", args.jobs, "must be >= 1")
     return Settings(
@@ -181,6 +185,7 @@ def _settings(args: Any, plans: tuple[tuple[str, PlanFile], ...], out: Path) -> 
         figures=None if args.no_figures else out / "figures", seed=args.seed, speed=args.speed,
         hover=hover_from_args(args.hover_s, args.demand_mbit),
         plans_dir=None if args.no_plans else out / "plans", plans=plans,
+        battery_j=None if args.battery_kj is None else 1e3 * args.battery_kj,
     )
 
 
@@ -260,7 +265,8 @@ def _settings_record(args: Any, settings: Settings) -> dict[str, Any]:
             "modes": list(settings.modes), "time_limit": settings.time_limit,
             "path_time_limit": settings.path_time_limit, "jobs": args.jobs, "seed": settings.seed,
             "speed": settings.speed, "hover": repr(settings.hover),
-            "plans": [lb for lb, _ in settings.plans], "figures": settings.figures is not None}
+            "plans": [lb for lb, _ in settings.plans], "figures": settings.figures is not None,
+            "battery_j": settings.battery_j}
 
 
 def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:

@@ -78,6 +78,10 @@ class Row:
     status_text: the status with what it proves, as the tables show it: ``OPTIMAL_GRID`` for
         the grid MILP (optimal over its grid only; its SP ratio against the proven bound
         can exceed 1), else the status's name.
+    one_charge, sorties: with a battery (``Settings.battery_j``, ``--battery-kj``): whether
+        the toolkit path flies on one charge (open, from the origin), and how many closed
+        sorties from the depot it needs when split there in order
+        (:func:`disk_cover.fleet.endurance`; None when a stop alone exceeds the battery).
     note: what proves the bound, a time limit hit, a grid-only optimum, an error.
     """
 
@@ -106,6 +110,8 @@ class Row:
     own_energy_kj: float | None = None
     claimed_bound: float | None = None
     status_text: str = ""
+    one_charge: bool | None = None
+    sorties: int | None = None
 
     def record(self) -> dict[str, Any]:
         """The row as plain JSON values (the status by name)."""
@@ -131,7 +137,8 @@ class Settings:
     ServiceDemand), precomputed plans to score beside the methods (``plans``: (label,
     PlanFile) pairs; each runs on the instances it names, in its mode or every mode), and
     whether to prove a trajectory-length bound when the trajectory method does not run
-    (``path_bound``; off only where no gap is reported, as in a sweep's per-method tasks).
+    (``path_bound``; off only where no gap is reported, as in a sweep's per-method tasks),
+    and a battery (``battery_j``, joules) to judge every plan's endurance against.
     """
 
     methods: tuple[str, ...] = tuple(METHODS)
@@ -145,6 +152,7 @@ class Settings:
     plans_dir: Path | None = None
     plans: tuple[tuple[str, PlanFile], ...] = ()
     path_bound: bool = True
+    battery_j: float | None = None
     specs: Mapping[str, MethodSpec] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
@@ -289,6 +297,13 @@ def _row(instance: Instance, mode: str, name: str, cover: Cover, pathed: tuple[P
     verified = unserved == 0
     energy = mission_columns(instance, p.stops, speed=settings.speed, hover_s=settings.hover, d2d=d2d)
     own = mission_columns(instance, p.own_stops, speed=settings.speed, hover_s=settings.hover, d2d=d2d)
+    one_charge, sorties = None, None
+    if settings.battery_j is not None and verified:
+        from disk_cover.fleet import endurance
+
+        e = endurance(instance, p.stops, battery_j=settings.battery_j, speed=settings.speed,
+                      hover_s=settings.hover, d2d=d2d)
+        one_charge, sorties = e.one_charge, e.sorties
     status = cover.status
     if not verified and status is not Status.INCOMPLETE:
         status = Status.INFEASIBLE
@@ -308,6 +323,7 @@ def _row(instance: Instance, mode: str, name: str, cover: Cover, pathed: tuple[P
         unserved=unserved, own_energy_kj=own["energy_kj"],
         claimed_bound=cover.bound if cover.bound is not None and not cover.bound_proven else None,
         status_text=cover.status_text if cover.status_text and status is cover.status else status.name,
+        one_charge=one_charge, sorties=sorties,
     )
 
 

@@ -51,6 +51,7 @@ COLUMNS = [
     "path_method", "path_ratio", "path_lower_bound", "path_gap", "energy_kj", "mission_s",
     "own_length", "path_opt", "own_path_ratio", "runtime_s",
     "verified", "status", "note", "unserved", "own_energy_kj", "claimed_bound", "status_text",
+    "one_charge", "sorties",
 ]  # fmt: skip
 FILES = ("results.jsonl", "results.json", "results.csv", "results.md", "summary.md")
 SUMMARY_COLUMNS = [

@@ -49,6 +49,8 @@ SCHEMA = pa.schema(
         ("own_energy_kj", pa.float64()),
         ("claimed_bound", pa.float64()),
         ("status_text", pa.string()),
+        ("one_charge", pa.bool_()),
+        ("sorties", pa.int64()),
         ("key", pa.string()),
         ("family", pa.string()),
         ("label", pa.string()),

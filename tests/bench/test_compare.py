@@ -242,3 +242,20 @@ def test_no_file_lands_outside_out(tmp_path: Path, name: str) -> None:
     (plan,) = (out / "plans").iterdir()
     assert fig.parent == out / "figures" and plan.parent == out / "plans" and len(plan.name) < 255
     assert json.loads(plan.read_text())["instance"]["name"] == name  # the name itself is kept
+
+
+def test_battery_gives_every_row_its_endurance(tmp_path: Path) -> None:
+    from disk_cover.fleet import endurance
+
+    f = small_files()[0]
+    rows = {}
+    for kj in ("10000", "20"):
+        out = tmp_path / kj
+        assert compare.main([*_args([f], out), "--battery-kj", kj]) == 0
+        (rows[kj],) = json.loads((out / "results.json").read_text())
+    assert rows["10000"]["one_charge"] is True and rows["10000"]["sorties"] == 1
+    small = rows["20"]
+    plan = json.loads((tmp_path / "20" / "plans" / f"{f.stem}__greedy__strict.json").read_text())
+    again = endurance(load_instance(f), np.array(plan["refined"]), battery_j=20e3)
+    assert small["energy_kj"] > 20 and small["one_charge"] is False
+    assert small["sorties"] == again.sorties and (again.sorties is None or again.sorties >= 2)
