@@ -121,10 +121,9 @@ def headline(rows: Sequence[Mapping[str, Any]], commit: str | None) -> str:
             f"{f(s['mean_own_length'], '.0f')} | {f(s['mean_path_length'], '.0f')} | "
             f"{f(None if s['mean_path_gap'] is None else 100 * s['mean_path_gap'], '.2f')}% | "
             f"{f(s['mean_energy_kj'], '.1f')} | {f(s['mean_runtime_s'], '.1f')} |")
-    made = f"at commit {commit}" if commit else "at an uncommitted tree"
+    made = f"at commit {commit[:7]}{'-dirty' if commit.endswith('-dirty') else ''}" if commit else "at an uncommitted tree"
     lines.append("")
-    lines.append(f"Made by `{COMMAND}` {made} (`python -m bench.tables write` from its files, "
-                 "[docs/results/compare/](docs/results/compare/)).")
+    lines.append(f"`{COMMAND}` {made} ([files](docs/results/compare/), `python -m bench.tables write`).")
     return "\n".join(lines)
 
 
