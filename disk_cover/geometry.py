@@ -56,6 +56,7 @@ __all__ = [
     "leg_intervals",
     "point_at",
     "turning_points",
+    "step_inside",
     "polyline_distance",
     "path_length",
     "nearest_segments",
@@ -384,3 +385,22 @@ def nearest_order_matrix(dist: NDArray[np.float64]) -> NDArray[np.int64]:
     """:func:`nearest_order` on a distance matrix ((N, N), node 0 the start): the order of
     nodes 1..N-1 as indices 0..N-2."""
     return _greedy_walk(dist.shape[0] - 1, lambda j: dist[j + 1, 1:])
+
+
+def step_inside(q: NDArray[np.float64], target: NDArray[np.float64], centres: NDArray[np.float64],
+                radii: NDArray[np.float64], inside: float = 1.0 - 1e-9) -> NDArray[np.float64]:
+    """q + t (target - q) for the largest t in [0, 1] with the point inside every disk (q
+    inside all), shortened by the factor ``inside`` to stay strictly inside: where the segment
+    from q to target leaves the first disk (the disk-segment geometry of
+    :func:`leg_intervals`, for one segment and the exit only)."""
+    d = target - q
+    a = float(d @ d)
+    if a == 0.0 or centres.shape[0] == 0:
+        return target.copy() if centres.shape[0] == 0 else q.copy()
+    w = q - centres
+    b = w @ d
+    c = np.einsum("ij,ij->i", w, w) - radii * radii
+    disc = np.maximum(b * b - a * c, 0.0)
+    t_hi = (-b + np.sqrt(disc)) / a
+    t = float(np.clip(t_hi.min(), 0.0, 1.0)) * inside
+    return q + t * d

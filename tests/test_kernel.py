@@ -36,6 +36,7 @@ CHECKERS = {
     # module -> functions (None: the whole module) that keep their own geometry on purpose
     "disk_cover/verify_trajectory.py": None,  # the fly-by check of every trajectory
     "disk_cover/path/length_bounds.py": {"_serves_all"},  # checks the bound's trajectory
+    "disk_cover/verify_zones.py": None,  # the independent check that no leg crosses a zone
 }
 
 

@@ -32,14 +32,14 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from disk_cover.fleet.model import FleetModel, unit_reach
+from disk_cover.geometry import step_inside
 from disk_cover.instance.model import Instance
 from disk_cover.verify import verify
 
-__all__ = ["Candidates", "NEIGHBOURS", "candidate_stops", "anchors_of", "step_inside"]
+__all__ = ["Candidates", "NEIGHBOURS", "candidate_stops", "anchors_of"]
 
 NEIGHBOURS = 3
 """Alternatives towards this many nearest other stops, per stop."""
-_INSIDE = 1.0 - 1e-9  # fraction of the feasible step taken, to stay strictly inside I_m
 _MARGIN = 1e-7  # metres inside the disk for the split stops
 
 
@@ -75,22 +75,6 @@ def anchors_of(instance: Instance, stops: NDArray[np.float64], d2d: bool) -> lis
     users, owner = users[order], owner[order]
     cuts = np.searchsorted(owner, np.arange(stops.shape[0] + 1))
     return [users[cuts[m]:cuts[m + 1]].astype(np.int64) for m in range(stops.shape[0])]
-
-
-def step_inside(q: NDArray[np.float64], target: NDArray[np.float64], centres: NDArray[np.float64],
-          radii: NDArray[np.float64]) -> NDArray[np.float64]:
-    """q + t (target - q) for the largest t in [0, 1] inside every disk (q inside all)."""
-    d = target - q
-    a = float(d @ d)
-    if a == 0.0 or centres.shape[0] == 0:
-        return target.copy() if centres.shape[0] == 0 else q.copy()
-    w = q - centres
-    b = w @ d
-    c = np.einsum("ij,ij->i", w, w) - radii * radii
-    disc = np.maximum(b * b - a * c, 0.0)
-    t_hi = (-b + np.sqrt(disc)) / a
-    t = float(np.clip(t_hi.min(), 0.0, 1.0)) * _INSIDE
-    return q + t * d
 
 
 def _split(instance: Instance, anchors: NDArray[np.int64], d2d: bool
