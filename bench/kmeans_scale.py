@@ -25,7 +25,6 @@ plan is verified, 1 otherwise, 2 on bad input.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
 import resource
 import sys
@@ -34,6 +33,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from bench.harness.executor import in_child
 from bench.harness.output import check_writable
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.errors import ParameterError
@@ -69,18 +69,6 @@ def plan_case(
             "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}  # fmt: skip
 
 
-def _child(queue: Any, args: tuple[Any, ...]) -> None:
-    queue.put(plan_case(*args))
-
-
-def _in_child(*args: Any) -> dict[str, Any]:
-    ctx = mp.get_context("spawn")
-    queue = ctx.Queue()
-    proc = ctx.Process(target=_child, args=(queue, args))
-    proc.start()
-    out: dict[str, Any] = queue.get()
-    proc.join()
-    return out
 
 
 def _fmt(v: Any, c: str) -> str:
@@ -149,7 +137,7 @@ def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
         for mode in modes:
             row = {"process": args.process, "mode": mode}
             row.update(
-                _in_child(
+                in_child(plan_case,
                     args.process, n, args.seed, mode == "d2d", args.plan_seed, args.time_limit
                 )
             )

@@ -15,7 +15,6 @@ data/ instances of 50 to 500 users (the ratio target of issue 13).
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import resource
 import sys
 import tempfile
@@ -23,6 +22,8 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from bench.harness.executor import in_child
 
 __all__ = ["run_case", "main"]
 
@@ -58,19 +59,6 @@ def run_case(method: str, process: str, n: int, d2d: bool, seed: int, time_limit
     }
 
 
-def _child(queue: Any, args: tuple[Any, ...]) -> None:
-    queue.put(run_case(*args))
-
-
-def in_child(*args: Any) -> dict[str, Any]:
-    """:func:`run_case` in a fresh spawned process (honest peak memory)."""
-    ctx = mp.get_context("spawn")
-    queue = ctx.Queue()
-    proc = ctx.Process(target=_child, args=(queue, args))
-    proc.start()
-    out: dict[str, Any] = queue.get()
-    proc.join()
-    return out
 
 
 def _row(r: dict[str, Any]) -> str:
@@ -138,9 +126,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "python -m bench.scale")
     for n in args.sizes:
         for process in args.processes:
             for mode in args.modes:
-                print(_row(in_child("fast", process, n, mode == "d2d", args.seed, args.time_limit)), flush=True)
+                print(_row(in_child(run_case, "fast", process, n, mode == "d2d", args.seed, args.time_limit)), flush=True)
                 if args.milp is not None:
-                    print(_row(in_child("milp", process, n, mode == "d2d", args.seed, args.milp)), flush=True)
+                    print(_row(in_child(run_case, "milp", process, n, mode == "d2d", args.seed, args.milp)), flush=True)
     return 0
 
 

@@ -23,14 +23,14 @@ with the solver's stats and every baseline; atomic writes).
 from __future__ import annotations
 
 import json
-import multiprocessing as mp
 import resource
 import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from bench.harness.executor import in_child
 from disk_cover.cli import ArgumentParser, run
 from disk_cover.files import atomic_write_text, write_json_csv
 
@@ -78,21 +78,6 @@ def baseline_case(
     return {"method": method, "stops": int(pathed.stops.shape[0]), "length": pathed.length,
             "path_by": pathed.method, "seconds": time.monotonic() - t0, "peak_mb": _peak_mb(),
             "verified": ok}  # fmt: skip
-
-
-def _child(queue: Any, fn: Callable[..., dict[str, Any]], args: tuple[Any, ...]) -> None:
-    queue.put(fn(*args))
-
-
-def in_child(fn: Callable[..., dict[str, Any]], *args: Any) -> dict[str, Any]:
-    """``fn(*args)`` in a fresh spawned process (its own peak memory)."""
-    ctx = mp.get_context("spawn")
-    queue = ctx.Queue()
-    proc = ctx.Process(target=_child, args=(queue, fn, args))
-    proc.start()
-    out: dict[str, Any] = queue.get()
-    proc.join()
-    return out
 
 
 def _fmt(v: Any, c: str) -> str:

@@ -29,6 +29,7 @@ from typing import Any, Generic, TypeVar
 from disk_cover.errors import ParameterError
 
 __all__ = [
+    "in_child",
     "Outcome",
     "dask_client",
     "dask_setup",
@@ -182,3 +183,21 @@ def parallel_map(
     """``run_unordered`` on a client of its own (``dask_client(scheduler, workers)``)."""
     with dask_client(scheduler, workers) as client:
         yield from run_unordered(client, fn, items, *args)
+
+
+def _child_call(queue: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+    queue.put(fn(*args))
+
+
+def in_child(fn: Callable[..., Any], *args: Any) -> Any:
+    """``fn(*args)`` in a fresh spawned process, so that a measurement has its own peak
+    memory and no state of this one (``fn`` and its result must pickle)."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    queue = ctx.Queue()
+    proc = ctx.Process(target=_child_call, args=(queue, fn, args))
+    proc.start()
+    out = queue.get()
+    proc.join()
+    return out
