@@ -197,7 +197,8 @@ class Results:
         self.files, self.instances, self.out, self.settings = list(files), instances, out, settings
         self.by_file: dict[str, list[Row]] = {}
         self.crashed: list[str] = []
-        clean_stale(out)  # the temporary files of a killed run
+        for folder in (out, out / "figures", out / "plans"):
+            clean_stale(folder)  # the temporary files of a killed run
         atomic_write_text(out / "results.jsonl", "")
         self.log = Journal(out / "results.jsonl")
         write_results([], out)
