@@ -1,14 +1,14 @@
 """The toolkit's one geometry kernel: distances to segments and polylines, the nearest
-point of a segment or a disk, where a polyline meets disks, path lengths and the
-nearest-neighbour order.
+point of a segment or a disk, where a polyline meets disks, path lengths, nearest order.
 
 Every part of the toolkit imports its segment, polyline and disk geometry from here (the
 cover heuristics, the refinement, the CETSP search, the branch-and-bound, the hover stops,
 the energy front). Only the independent checkers keep their own arithmetic, on purpose, so
 that a bug here cannot hide in the check: :mod:`disk_cover.verify`,
 :mod:`disk_cover.verify_trajectory` and the bound checkers of :mod:`disk_cover.path`
-(``length_bounds._serves_all``, :mod:`disk_cover.path.length_check`). ``tests/test_kernel.py``
-fails when another module computes a point-to-segment distance.
+(``length_bounds._serves_all``, :mod:`disk_cover.path.length_check`),
+:mod:`disk_cover.verify_zones`. ``tests/test_kernel.py`` fails when another module computes
+a point-to-segment distance.
 
 Conventions: points are (n, 2) float arrays in metres (a single point may be given as (2,));
 an *order* is an int array of indices into the stops, the visiting order after the origin;
@@ -45,25 +45,10 @@ from scipy.spatial import cKDTree
 from disk_cover.verify import as_stops
 
 __all__ = [
-    "segment_distances",
-    "paired_segment_distances",
-    "closest_points",
-    "pair_distances",
-    "project_disks",
-    "polyline",
-    "polyline_length",
-    "route_length",
-    "leg_intervals",
-    "point_at",
-    "turning_points",
-    "step_inside",
-    "polyline_distance",
-    "path_length",
-    "nearest_segments",
-    "order_cost",
-    "nearest_order",
-    "nearest_order_matrix",
-]
+    "segment_distances", "paired_segment_distances", "closest_points", "pair_distances", "project_disks",
+    "polyline", "polyline_length", "route_length", "leg_intervals", "point_at", "turning_points",
+    "step_inside", "polyline_distance", "path_length", "nearest_segments", "order_cost", "nearest_order", "nearest_order_matrix",
+]  # fmt: skip
 
 _CHUNK = 2_000_000
 """Most (point, segment) pairs held in memory at once by :func:`nearest_segments`."""
@@ -389,18 +374,14 @@ def nearest_order_matrix(dist: NDArray[np.float64]) -> NDArray[np.int64]:
 
 def step_inside(q: NDArray[np.float64], target: NDArray[np.float64], centres: NDArray[np.float64],
                 radii: NDArray[np.float64], inside: float = 1.0 - 1e-9) -> NDArray[np.float64]:
-    """q + t (target - q) for the largest t in [0, 1] with the point inside every disk (q
-    inside all), shortened by the factor ``inside`` to stay strictly inside: where the segment
-    from q to target leaves the first disk (the disk-segment geometry of
-    :func:`leg_intervals`, for one segment and the exit only)."""
+    """q + t (target - q) for the largest t in [0, 1] inside every disk (q inside all), times
+    ``inside``: where the segment q -> target leaves the first disk (cf. :func:`leg_intervals`)."""
     d = target - q
     a = float(d @ d)
     if a == 0.0 or centres.shape[0] == 0:
         return target.copy() if centres.shape[0] == 0 else q.copy()
     w = q - centres
-    b = w @ d
-    c = np.einsum("ij,ij->i", w, w) - radii * radii
-    disc = np.maximum(b * b - a * c, 0.0)
-    t_hi = (-b + np.sqrt(disc)) / a
+    b, c = w @ d, np.einsum("ij,ij->i", w, w) - radii * radii
+    t_hi = (-b + np.sqrt(np.maximum(b * b - a * c, 0.0))) / a
     t = float(np.clip(t_hi.min(), 0.0, 1.0)) * inside
     return q + t * d

@@ -225,7 +225,8 @@ def test_ctrl_c_exits_130_and_keeps_rows(client: Any, tmp_path: Path) -> None:
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    (line,) = err.strip().splitlines()  # one line, no traceback
+    assert len(err.strip().splitlines()) == 1, err  # one line, no traceback
+    (line,) = err.strip().splitlines()
     assert line.startswith("python -m bench.sweep: interrupted: ")
     stored = Store(out / "store").keys()
     assert 3 <= len(stored) < 1200  # stopped before the end (1200 tasks: minutes of work)
