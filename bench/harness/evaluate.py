@@ -276,7 +276,8 @@ def _mode_rows(instance: Instance, mode: str, covers: Mapping[str, Cover | str],
     ok = {n: c for n, c in covers.items() if isinstance(c, Cover) and pathed[n][1] == 0}
     lower, why = proven_lower_bound(instance, d2d, ok)
     shortest = min((pathed[n][0].length for n in ok), default=None)
-    path_lb = (proven_length_bound(instance, d2d, ok, shortest) if settings.path_bound else
+    # a bound is proven only where a gap is reported: for verified plans
+    path_lb = (proven_length_bound(instance, d2d, ok, shortest) if settings.path_bound and ok else
                max((c.length_bound for c in ok.values() if c.length_bound is not None), default=None))
     rows = []
     for name, cover in covers.items():
